@@ -1,0 +1,201 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   concrete-dem: the constitutive law of the Hentz-Donze-Daudeville (2004) model.
+
+   Plain C++17 without LAMMPS types: macro-micro stiffness (Eq. 3, 4), the link's normal law
+   with softening, the incremental shear law with its Mohr-Coulomb cap (Eq. 2, 5, 6), the
+   contact law (Section 2.3.2) and the local rate laws on the tensile strength (Eq. 10-12).
+   Sign convention: the normal force N is positive in tension; the paper's Fn = -N is
+   positive in compression. Section numbers refer to shared/SPEC.md.
+------------------------------------------------------------------------- */
+
+#ifndef CONCRETE_DEM_CONCRETE_LAW_H
+#define CONCRETE_DEM_CONCRETE_LAW_H
+
+#include <cmath>
+
+namespace ConcreteDEM {
+
+struct Vec3 {
+  double x, y, z;
+};
+
+constexpr Vec3 operator+(const Vec3 &a, const Vec3 &b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+constexpr Vec3 operator-(const Vec3 &a, const Vec3 &b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+constexpr Vec3 operator*(double s, const Vec3 &a) { return {s * a.x, s * a.y, s * a.z}; }
+constexpr double dot(const Vec3 &a, const Vec3 &b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+constexpr Vec3 cross(const Vec3 &a, const Vec3 &b)
+{
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+inline double norm(const Vec3 &a) { return std::sqrt(dot(a, a)); }
+
+constexpr double PI = 3.14159265358979323846;
+
+/* ---------------------------------------------------------------------
+   Macro-micro relations (Section 3, Eq. 3 inverted, Eq. 4)
+------------------------------------------------------------------------ */
+
+// Fitted coefficients of the macro-micro relations. The paper calls chi "gamma".
+struct MacroMicro {
+  double alpha, beta, chi;
+};
+
+// Interaction surface of a pair (Eq. 4).
+inline double interaction_surface(double radius_a, double radius_b)
+{
+  const double rmin = radius_a < radius_b ? radius_a : radius_b;
+  return PI * rmin * rmin;
+}
+
+// Ks/Kn from the macroscopic Poisson ratio; positive only for nu < 1/alpha.
+constexpr double stiffness_ratio(double nu, const MacroMicro &mm)
+{
+  return (1.0 - mm.alpha * nu) / (1.0 + nu);
+}
+
+struct Stiffness {
+  double Kn, Ks;
+};
+
+// Kn = E S (alpha + r) / (D0 (beta + chi r)), Ks = r Kn.
+inline Stiffness link_stiffness(double E, double nu, const MacroMicro &mm, double surface,
+                                double D0)
+{
+  const double r = stiffness_ratio(nu, mm);
+  const double Kn = E * surface * (mm.alpha + r) / (D0 * (mm.beta + mm.chi * r));
+  return {Kn, r * Kn};
+}
+
+/* ---------------------------------------------------------------------
+   Normal law of a cohesive link (Section 3)
+------------------------------------------------------------------------ */
+
+// What a link remembers of its normal history.
+struct LinkNormalState {
+  double u_max = 0.0;       // largest extension reached after rupture onset (0 before)
+  double strength = 0.0;    // T S fixed at onset (the rate law's branch is then frozen)
+  bool softening = false;
+  bool broken = false;
+};
+
+// Tensile force N (positive in tension) of a link at extension u = D - D0 for the current
+// tensile strength force TS = T S. Updates the state: onset at u_e = TS/Kn, linear softening
+// to zero at u_r = (1 + zeta) u_e, secant unloading to the origin, rupture for u >= u_r.
+inline double link_normal_force(double u, double Kn, double TS, double zeta, LinkNormalState &st)
+{
+  if (st.broken) return 0.0;
+  if (u <= 0.0) return Kn * u;    // compression: full stiffness, no limit
+  if (!st.softening) {
+    if (Kn * u < TS) return Kn * u;
+    st.softening = true;
+    st.strength = TS;
+    st.u_max = u;
+  }
+  const double u_e = st.strength / Kn;
+  const double u_r = (1.0 + zeta) * u_e;
+  if (u > st.u_max) st.u_max = u;
+  if (st.u_max >= u_r) {
+    st.broken = true;
+    return 0.0;
+  }
+  // envelope value at the largest extension, then the secant through the origin
+  const double N_env = zeta > 0.0 ? st.strength * (u_r - st.u_max) / (u_r - u_e) : st.strength;
+  return N_env * (u / st.u_max);
+}
+
+/* ---------------------------------------------------------------------
+   Shear law (Eq. 2, 5, 6): incremental, rotated with the pair, capped
+------------------------------------------------------------------------ */
+
+// Rotates the stored shear force into the plane normal to n (unit), keeping its magnitude.
+inline Vec3 rotate_shear(const Vec3 &Fs, const Vec3 &n)
+{
+  const double mag = norm(Fs);
+  if (mag == 0.0) return Fs;
+  const Vec3 t = Fs - dot(Fs, n) * n;
+  const double tmag = norm(t);
+  if (tmag == 0.0) return {0.0, 0.0, 0.0};
+  return (mag / tmag) * t;
+}
+
+// Scales Fs down to the cap Fs_max; a non-positive cap gives zero shear force.
+inline Vec3 cap_shear(const Vec3 &Fs, double Fs_max)
+{
+  if (Fs_max <= 0.0) return {0.0, 0.0, 0.0};
+  const double mag = norm(Fs);
+  if (mag > Fs_max) return (Fs_max / mag) * Fs;
+  return Fs;
+}
+
+// Cap of a link: c S + Fn tan(phi_i), Fn = -N (compression positive).
+constexpr double link_shear_cap(double c, double surface, double N, double tan_phi_i)
+{
+  return c * surface - N * tan_phi_i;
+}
+
+// Cap of a contact: max(Fn, 0) tan(phi_c).
+constexpr double contact_shear_cap(double N, double tan_phi_c)
+{
+  return (N < 0.0 ? -N : 0.0) * tan_phi_c;
+}
+
+// Contact (Section 4): compression only, N = Kn (D - D_ref) < 0 for D < D_ref.
+constexpr double contact_normal_force(double D, double D_ref, double Kn)
+{
+  return D < D_ref ? Kn * (D - D_ref) : 0.0;
+}
+
+// Reference distance of a contact: min(D0, Ra + Rb) for a broken link, Ra + Rb otherwise.
+constexpr double contact_reference_distance(double radius_sum, bool was_linked, double D0)
+{
+  return was_linked && D0 < radius_sum ? D0 : radius_sum;
+}
+
+/* ---------------------------------------------------------------------
+   Local rate law on the tensile strength (Section 5, Eq. 10-12)
+------------------------------------------------------------------------ */
+
+// DIF = 1 up to edot_s, (edot/edot_s)^exponent up to edot_t, theta (edot/edot_s)^(1/3) above.
+struct RateLaw {
+  double edot_s = 0.0;      // static strain rate; 0 means no rate effect
+  double exponent = 0.0;    // exponent of the low-rate branch
+  double edot_t = 0.0;      // change of slope
+  double theta = 1.0;       // factor of the high-rate branch
+
+  double dif(double edot) const
+  {
+    if (edot_s <= 0.0 || edot <= edot_s) return 1.0;
+    if (edot <= edot_t) return std::pow(edot / edot_s, exponent);
+    return theta * std::cbrt(edot / edot_s);
+  }
+
+  // CEB-FIP Model Code 1990 in tension (Eq. 10); sigma_cs and sigma_co in the same unit.
+  static RateLaw ceb(double sigma_cs, double sigma_co = 10.0e6, double edot_s = 3.0e-6)
+  {
+    const double delta = 1.0 / (10.0 + 6.0 * sigma_cs / sigma_co);
+    return {edot_s, 1.016 * delta, 30.0, std::pow(10.0, 7.11 * delta - 2.33)};
+  }
+
+  // Malvar and Crawford (1998).
+  static RateLaw malvar(double sigma_cs, double sigma_co = 10.0e6, double edot_s = 1.0e-6)
+  {
+    const double delta = 1.0 / (1.0 + 8.0 * sigma_cs / sigma_co);
+    return {edot_s, delta, 1.0, std::pow(10.0, 6.0 * delta - 2.0)};
+  }
+
+  // The paper's local law (Eq. 11); theta makes the two branches meet at edot_t.
+  static RateLaw hentz(double delta = 1.0 / 38.0, double edot_s = 5.0e-6, double edot_t = 1.0)
+  {
+    return {edot_s, delta, edot_t, std::pow(edot_t / edot_s, delta - 1.0 / 3.0)};
+  }
+};
+
+// Discrete strain rate of a pair (Eq. 12): (V_b - V_a).(x_b - x_a) / |x_b - x_a|^2.
+constexpr double pair_strain_rate(const Vec3 &dx, const Vec3 &dv)
+{
+  return dot(dv, dx) / dot(dx, dx);
+}
+
+}    // namespace ConcreteDEM
+
+#endif

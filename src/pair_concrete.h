@@ -1,0 +1,74 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   concrete-dem: pair_style concrete, cohesive links and contacts of the discrete element
+   model of concrete of Hentz, Donze and Daudeville (2004).
+
+   A thin adapter: parsing and validation, link creation, per-link state through
+   FixConcreteLinks, tallies. The force laws are in concrete_law.h.
+------------------------------------------------------------------------- */
+
+#ifdef PAIR_CLASS
+// clang-format off
+PairStyle(concrete,PairConcrete);
+// clang-format on
+#else
+
+#ifndef LMP_PAIR_CONCRETE_H
+#define LMP_PAIR_CONCRETE_H
+
+#include "concrete_law.h"
+#include "pair.h"
+
+#include <string>
+
+namespace LAMMPS_NS {
+
+class PairConcrete : public Pair {
+ public:
+  PairConcrete(class LAMMPS *);
+  ~PairConcrete() override;
+  void compute(int, int) override;
+  void settings(int, char **) override;
+  void coeff(int, char **) override;
+  void init_style() override;
+  double init_one(int, int) override;
+  void init_list(int, class NeighList *) override;
+  void write_restart(FILE *) override;
+  void read_restart(FILE *) override;
+  void write_restart_settings(FILE *) override;
+  void read_restart_settings(FILE *) override;
+  double memory_usage() override;
+
+  void create_links_if_requested();
+
+  // the coefficients of one type pair, as the user gave them (SI units, angles in degrees)
+  struct Coeffs {
+    double E, nu, alpha, beta, chi, T, c, phi_i, phi_c, zeta;
+  };
+
+ protected:
+  double gamma;                 // interaction range (Eq. 1)
+  int links_setup;              // 1: create links at the setup of the next run
+  int rate_kind;                // NONE, CEB, MALVAR, HENTZ
+  double rate_args[3];          // the rate law's parameters as given
+  ConcreteDEM::RateLaw rate;    // the rate law in use
+
+  Coeffs **coeffs;              // per type pair
+  double **kn_scale;            // E (alpha + r) / (beta + chi r): Kn = kn_scale S / D0
+  double **ratio;               // Ks / Kn
+  double **tan_phi_i, **tan_phi_c;
+
+  double maxrad;                // largest radius of all atoms at init
+  class FixConcreteLinks *links;
+  std::string links_id, dummy_id;
+  class NeighList *list_create;    // occasional list for link creation
+
+  void allocate();
+  void check_coeffs(const Coeffs &, const std::string &where);
+  void set_rate_law();
+  void count_links_local(double *counts);
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,54 @@
+# The test suite: unit tests of the model code, LAMMPS-level tests through build/lmp (also
+# with 2 MPI ranks) and tests of the Python tools, all run by ctest.
+
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(test_concrete_law unit/test_concrete_law.cpp unit/test_concrete_params.cpp)
+target_include_directories(test_concrete_law PRIVATE ${CDEM_SRC})
+target_link_libraries(test_concrete_law PRIVATE GTest::gtest_main)
+gtest_discover_tests(test_concrete_law TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST)
+
+# The Python tests need Debian's numpy and pytest: prefer the system interpreter, which has
+# them, over another python3 earlier in PATH.
+find_package(Python3 COMPONENTS Interpreter)
+set(CDEM_PYTHON "")
+foreach(candidate /usr/bin/python3 ${Python3_EXECUTABLE})
+  if(NOT CDEM_PYTHON AND EXISTS ${candidate})
+    execute_process(COMMAND ${candidate} -c "import numpy, pytest, matplotlib"
+                    RESULT_VARIABLE _cdem_py_rc OUTPUT_QUIET ERROR_QUIET)
+    if(_cdem_py_rc EQUAL 0)
+      set(CDEM_PYTHON ${candidate})
+    endif()
+  endif()
+endforeach()
+if(NOT CDEM_PYTHON)
+  message(FATAL_ERROR "no python3 with numpy, pytest and matplotlib: "
+                      "apt-get install python3-numpy python3-pytest python3-matplotlib")
+endif()
+message(STATUS "concrete-dem: Python for the tests: ${CDEM_PYTHON}")
+find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec)
+
+set(CDEM_TEST_ENV
+    "CDEM_LMP=$<TARGET_FILE:lmp>"
+    "CDEM_PLUGIN=$<TARGET_FILE:concreteplugin>"
+    "CDEM_MPIRUN=${MPIEXEC_PROGRAM}"
+    "CDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "PYTHONPATH=${PROJECT_SOURCE_DIR}/tools:${CMAKE_CURRENT_SOURCE_DIR}/lammps"
+    "PYTHONDONTWRITEBYTECODE=1"
+    "OMP_NUM_THREADS=1"
+    "OMPI_ALLOW_RUN_AS_ROOT=1"
+    "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+
+# one ctest entry per pytest file
+file(GLOB CDEM_PYTESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lammps/test_*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_*.py)
+foreach(test_file ${CDEM_PYTESTS})
+  get_filename_component(kind ${test_file} DIRECTORY)
+  get_filename_component(kind ${kind} NAME)
+  get_filename_component(name ${test_file} NAME_WE)
+  add_test(NAME ${kind}.${name}
+           COMMAND ${CDEM_PYTHON} -m pytest -q -p no:cacheprovider ${test_file}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(${kind}.${name} PROPERTIES ENVIRONMENT "${CDEM_TEST_ENV}" TIMEOUT 900)
+endforeach()

@@ -1,0 +1,61 @@
+// Unit tests of the parameter file parser (src/concrete_params.h).
+
+#include "concrete_params.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+using namespace ConcreteDEM;
+
+static std::string write_file(const std::string &name, const std::string &text)
+{
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+static const char *GOOD = "# compression concrete\n# assembly: create_packing ... seed 1\n"
+                          "E 30e9\nnu 0.2   # Poisson\nalpha 3\nbeta 2\nchi 1\n\nT 2.8e6\n"
+                          "c 10e6\nphi_i 30\nphi_c 20\nzeta 2\n";
+
+TEST(ParameterFile, ReadsAllKeywords)
+{
+  const auto p = read_parameter_file(write_file("good.concrete", GOOD));
+  EXPECT_DOUBLE_EQ(p.value[0], 30e9);
+  EXPECT_DOUBLE_EQ(p.value[1], 0.2);
+  EXPECT_DOUBLE_EQ(p.value[5], 2.8e6);
+  EXPECT_DOUBLE_EQ(p.value[9], 2.0);
+}
+
+static std::string error_of(const std::string &text)
+{
+  try {
+    read_parameter_file(write_file("bad.concrete", text));
+  } catch (ParameterError &e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ParameterFile, ErrorsNameFileLineAndKeyword)
+{
+  std::string bad = GOOD;
+  bad.replace(bad.find("zeta 2"), 6, "zeta two");
+  EXPECT_NE(error_of(bad).find("bad.concrete:13"), std::string::npos) << error_of(bad);
+  EXPECT_NE(error_of(bad).find("zeta"), std::string::npos);
+
+  EXPECT_NE(error_of(std::string(GOOD) + "gamma 1.5\n").find("unknown keyword 'gamma'"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(GOOD) + "E 31e9\n").find("given twice"), std::string::npos);
+  EXPECT_NE(error_of("E 30e9\n").find("missing coefficient(s): nu, alpha"), std::string::npos);
+  EXPECT_NE(error_of("E 30e9 40e9\n").find(":1: expected 'keyword value'"), std::string::npos);
+  EXPECT_NE(error_of("E 3e400\n").find("not a number"), std::string::npos);
+}
+
+TEST(ParameterFile, MissingFile)
+{
+  EXPECT_THROW(read_parameter_file("/nonexistent/x.concrete"), ParameterError);
+}

@@ -1,0 +1,1 @@
+"""Post-processing tools of concrete-dem: readers for LAMMPS output and analysis functions."""
