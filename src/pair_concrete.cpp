@@ -389,7 +389,10 @@ void PairConcrete::compute(int eflag, int vflag)
   int *type = atom->type;
   const int nlocal = atom->nlocal;
   const double dt = update->dt;
-  const bool advance = !update->setupflag;    // history does not move during setup
+  // history does not move during setup: the stored shear force already holds the increment
+  // of the last step, so setup (of a run or after read_restart) reproduces the last forces
+  const bool advance = !update->setupflag;
+  const double dt_shear = advance ? dt : 0.0;
   constexpr int NV = FixConcreteLinks::NVALUE;
 
   double contacts = 0.0;
@@ -437,7 +440,7 @@ void PairConcrete::compute(int eflag, int vflag)
         const double TS = cf.T * S * rate.dif(pair_strain_rate(dx, dv));
         N = link_normal_force(u, Kn, TS, cf.zeta, st);
         if (!st.broken) {
-          Fs = rotate_shear(Fs, n) - (Ks * dt) * vt;
+          Fs = rotate_shear(Fs, n) - (Ks * dt_shear) * vt;
           Fs = cap_shear(Fs, link_shear_cap(cf.c, S, N, tan_phi_i[it][jt]));
           energy = 0.5 * N * u + (Ks > 0.0 ? 0.5 * dot(Fs, Fs) / Ks : 0.0);
         } else {
@@ -453,7 +456,7 @@ void PairConcrete::compute(int eflag, int vflag)
         if (N == 0.0) {
           Fs = {0.0, 0.0, 0.0};
         } else {
-          Fs = rotate_shear(Fs, n) - (Ks * dt) * vt;
+          Fs = rotate_shear(Fs, n) - (Ks * dt_shear) * vt;
           Fs = cap_shear(Fs, contact_shear_cap(N, tan_phi_c[it][jt]));
           energy = 0.5 * N * (D - Dref) + (Ks > 0.0 ? 0.5 * dot(Fs, Fs) / Ks : 0.0);
           if (i_is_a) contacts += 1.0;
