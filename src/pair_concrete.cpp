@@ -265,6 +265,9 @@ void PairConcrete::init_style()
                       "(atom_style sphere)");
   if (comm->ghost_velocity == 0)
     error->all(FLERR, "Pair style concrete requires 'comm_modify vel yes'");
+  if (atom->map_style == Atom::MAP_NONE)
+    error->all(FLERR, "Pair style concrete requires an atom map to find link partners: add "
+                      "'atom_modify map array' (or hash) before the box is created");
 
   // largest radius now; links never reach beyond gamma * 2 * maxrad
   double onemax = 0.0;
