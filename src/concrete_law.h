@@ -127,6 +127,12 @@ inline Vec3 cap_shear(const Vec3 &Fs, double Fs_max)
   return Fs;
 }
 
+// One step of Eq. 5-6: rotate the stored force with the pair, add -Ks dUs, cap at Fs_max.
+inline Vec3 update_shear(const Vec3 &Fs, const Vec3 &n, const Vec3 &dUs, double Ks, double Fs_max)
+{
+  return cap_shear(rotate_shear(Fs, n) - Ks * dUs, Fs_max);
+}
+
 // Cap of a link: c S + Fn tan(phi_i), Fn = -N (compression positive).
 constexpr double link_shear_cap(double c, double surface, double N, double tan_phi_i)
 {

@@ -443,8 +443,7 @@ void PairConcrete::compute(int eflag, int vflag)
         const double TS = cf.T * S * rate.dif(pair_strain_rate(dx, dv));
         N = link_normal_force(u, Kn, TS, cf.zeta, st);
         if (!st.broken) {
-          Fs = rotate_shear(Fs, n) - (Ks * dt_shear) * vt;
-          Fs = cap_shear(Fs, link_shear_cap(cf.c, S, N, tan_phi_i[it][jt]));
+          Fs = update_shear(Fs, n, dt_shear * vt, Ks, link_shear_cap(cf.c, S, N, tan_phi_i[it][jt]));
           energy = 0.5 * N * u + (Ks > 0.0 ? 0.5 * dot(Fs, Fs) / Ks : 0.0);
         } else {
           Fs = {0.0, 0.0, 0.0};
@@ -459,8 +458,7 @@ void PairConcrete::compute(int eflag, int vflag)
         if (N == 0.0) {
           Fs = {0.0, 0.0, 0.0};
         } else {
-          Fs = rotate_shear(Fs, n) - (Ks * dt_shear) * vt;
-          Fs = cap_shear(Fs, contact_shear_cap(N, tan_phi_c[it][jt]));
+          Fs = update_shear(Fs, n, dt_shear * vt, Ks, contact_shear_cap(N, tan_phi_c[it][jt]));
           energy = 0.5 * N * (D - Dref) + (Ks > 0.0 ? 0.5 * dot(Fs, Fs) / Ks : 0.0);
           if (i_is_a) contacts += 1.0;
         }
