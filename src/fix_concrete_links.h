@@ -25,8 +25,9 @@ class FixConcreteLinks : public Fix {
  public:
   // per-link values
   enum { D0, FSX, FSY, FSZ, UMAX, STRENGTH, STATE, NVALUE };
-  // link states stored in STATE
-  enum { INTACT = 0, SOFTENING = 1, BROKEN = 2 };
+  // states stored in STATE: a cohesive link (intact, softening, broken for good) or a contact
+  // between elements that were never linked, kept only while they touch
+  enum { INTACT = 0, SOFTENING = 1, BROKEN = 2, CONTACT = 3 };
 
   FixConcreteLinks(class LAMMPS *, int, char **);
   ~FixConcreteLinks() override;

@@ -493,6 +493,56 @@ void PairConcrete::compute(int eflag, int vflag)
   pvector[CONTACTS] = contacts;
 }
 
+/* ----------------------------------------------------------------------
+   the current forces of one stored link or contact, from the same law as compute()
+------------------------------------------------------------------------- */
+
+void PairConcrete::link_view(int i, int k, LinkView &view)
+{
+  constexpr int NV = FixConcreteLinks::NVALUE;
+  double **x = atom->x;
+  double *radius = atom->radius;
+  tagint *tag = atom->tag;
+  int *type = atom->type;
+  const tagint jtag = links->partner[i][k];
+  int j = atom->map(jtag);
+  if (j < 0)
+    error->one(FLERR, "Pair style concrete: partner {} of atom {} is not an owned or ghost atom",
+               jtag, tag[i]);
+  j = domain->closest_image(i, j);
+  const bool i_is_a = tag[i] < jtag;
+  const int a = i_is_a ? i : j, b = i_is_a ? j : i;
+  const Vec3 dx = {x[b][0] - x[a][0], x[b][1] - x[a][1], x[b][2] - x[a][2]};
+  const double *lv = &links->values[i][k * NV];
+
+  view.tag_a = tag[a];
+  view.tag_b = tag[b];
+  view.state = static_cast<int>(lv[FixConcreteLinks::STATE]);
+  view.D0 = lv[FixConcreteLinks::D0];
+  view.D = norm(dx);
+  view.Fs = norm(Vec3{lv[FixConcreteLinks::FSX], lv[FixConcreteLinks::FSY], lv[FixConcreteLinks::FSZ]});
+  view.u_max = lv[FixConcreteLinks::UMAX];
+  view.strength = lv[FixConcreteLinks::STRENGTH];
+
+  const int it = type[a], jt = type[b];
+  const double S = interaction_surface(radius[a], radius[b]);
+  const double rsum = radius[a] + radius[b];
+  if (view.state == FixConcreteLinks::INTACT || view.state == FixConcreteLinks::SOFTENING) {
+    const double Kn = kn_scale[it][jt] * S / view.D0;
+    LinkNormalState st;    // a copy: the stored state does not change
+    st.u_max = view.u_max;
+    st.strength = view.strength;
+    st.softening = view.state == FixConcreteLinks::SOFTENING;
+    // an intact link after compute() is below its strength: elastic
+    view.N = st.softening ? link_normal_force(view.D - view.D0, Kn, st.strength, coeffs[it][jt].zeta, st)
+                          : Kn * (view.D - view.D0);
+  } else {
+    const bool was_linked = view.state == FixConcreteLinks::BROKEN;
+    const double Dref = contact_reference_distance(rsum, was_linked, view.D0);
+    view.N = contact_normal_force(view.D, Dref, kn_scale[it][jt] * S / Dref);
+  }
+}
+
 /* ---------------------------------------------------------------------- */
 
 void PairConcrete::write_restart(FILE *fp)

@@ -40,6 +40,21 @@ class PairConcrete : public Pair {
 
   void create_links_if_requested();
 
+  // what slot k of local atom i's store holds and how it acts now, for output styles
+  // (compute link/local, compute damage/atom); evaluating it changes no state
+  struct LinkView {
+    tagint tag_a, tag_b;    // atom IDs of the pair, tag_a < tag_b
+    int state;              // FixConcreteLinks::INTACT, SOFTENING, BROKEN or CONTACT
+    double D0;              // reference distance of the link (0 for a contact)
+    double D;               // current centre distance
+    double N;               // normal force, positive in tension
+    double Fs;              // magnitude of the shear force
+    double u_max;           // largest extension reached after rupture onset (0 before)
+    double strength;        // T S fixed at rupture onset (0 before)
+  };
+  void link_view(int i, int k, LinkView &view);
+  class FixConcreteLinks *link_store() const { return links; }
+
   // the coefficients of one type pair, as the user gave them (SI units, angles in degrees)
   struct Coeffs {
     double E, nu, alpha, beta, chi, T, c, phi_i, phi_c, zeta;
