@@ -10,18 +10,17 @@
 #include "memory.h"
 #include "pair_concrete.h"
 
+#include <algorithm>
 #include <cstring>
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
-static constexpr int INITIAL_SLOTS = 8;
-
 /* ---------------------------------------------------------------------- */
 
 FixConcreteLinks::FixConcreteLinks(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), npartner(nullptr), partner(nullptr), values(nullptr), maxlink(0),
-    links_created(0), pair(nullptr), nmax(0)
+    Fix(lmp, narg, arg), npartner(nullptr), links_created(0), pair(nullptr), nmax(0),
+    capacity(nullptr), offset(nullptr), maxpartner(0)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix CONCRETE_LINKS command");
   restart_global = 1;
@@ -29,12 +28,10 @@ FixConcreteLinks::FixConcreteLinks(LAMMPS *lmp, int narg, char **arg) :
   maxexchange_dynamic = 1;
   create_attribute = 1;
 
-  maxlink = INITIAL_SLOTS;
   FixConcreteLinks::grow_arrays(atom->nmax);
   atom->add_callback(Atom::GROW);
   atom->add_callback(Atom::RESTART);
-  for (int i = 0; i < atom->nlocal; i++) npartner[i] = 0;
-  maxexchange = 1 + maxlink * (1 + NVALUE);
+  note_count(0);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -44,15 +41,14 @@ FixConcreteLinks::~FixConcreteLinks()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(npartner);
-  memory->destroy(partner);
-  memory->destroy(values);
+  memory->destroy(capacity);
+  memory->destroy(offset);
 }
 
 /* ---------------------------------------------------------------------- */
 
 int FixConcreteLinks::setmask()
 {
-  // POST_NEIGHBOR only to be called in setup_post_neighbor(); post_neighbor() does nothing
   return POST_NEIGHBOR;
 }
 
@@ -63,6 +59,70 @@ int FixConcreteLinks::setmask()
 void FixConcreteLinks::setup_post_neighbor()
 {
   if (pair) pair->create_links_if_requested();
+  compact();
+}
+
+/* ----------------------------------------------------------------------
+   after a reneighboring atoms may have left or moved: reclaim their holes when they
+   outweigh the live slots
+------------------------------------------------------------------------- */
+
+void FixConcreteLinks::post_neighbor()
+{
+  bigint live = 0;
+  for (int i = 0; i < atom->nlocal; i++) live += capacity[i];
+  if ((bigint) pool.size() > 2 * live + 1024) compact();
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixConcreteLinks::compact()
+{
+  const int nlocal = atom->nlocal;
+  bigint live = 0;
+  for (int i = 0; i < nlocal; i++) live += npartner[i];
+  std::vector<Link> fresh;
+  fresh.reserve(live);
+  for (int i = 0; i < nlocal; i++) {
+    const Link *block = links_of(i);
+    const bigint start = fresh.size();
+    fresh.insert(fresh.end(), block, block + npartner[i]);
+    offset[i] = start;
+    capacity[i] = npartner[i];
+  }
+  pool.swap(fresh);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixConcreteLinks::note_count(int n)
+{
+  if (n > maxpartner) maxpartner = n;
+  maxexchange = 1 + maxpartner * NPACK;
+}
+
+/* ----------------------------------------------------------------------
+   room for n slots: grow in place at the end of the pool, or move the block to the end
+------------------------------------------------------------------------- */
+
+FixConcreteLinks::Link *FixConcreteLinks::reserve(int i, int n)
+{
+  if (n > capacity[i]) {
+    const int newcap = std::max(n, std::max(4, 2 * capacity[i]));
+    const bigint start = pool.size();
+    if (offset[i] + capacity[i] == start && capacity[i] > 0) {
+      pool.resize(offset[i] + newcap);    // the block is last: extend it
+    } else {
+      pool.resize(start + newcap);
+      if (npartner[i] > 0)
+        std::copy(pool.begin() + offset[i], pool.begin() + offset[i] + npartner[i],
+                  pool.begin() + start);
+      offset[i] = start;
+    }
+    capacity[i] = newcap;
+  }
+  note_count(n);
+  return links_of(i);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -70,47 +130,55 @@ void FixConcreteLinks::setup_post_neighbor()
 void FixConcreteLinks::grow_arrays(int newnmax)
 {
   memory->grow(npartner, newnmax, "concrete/links:npartner");
-  memory->grow(partner, newnmax, maxlink, "concrete/links:partner");
-  memory->grow(values, newnmax, maxlink * NVALUE, "concrete/links:values");
-  for (int i = nmax; i < newnmax; i++) npartner[i] = 0;
-  nmax = newnmax;
-}
-
-/* ----------------------------------------------------------------------
-   more slots per atom: reallocate and copy, the row layout changes
-------------------------------------------------------------------------- */
-
-void FixConcreteLinks::grow_links(int newmax)
-{
-  if (newmax <= maxlink) return;
-  tagint **newpartner = nullptr;
-  double **newvalues = nullptr;
-  memory->create(newpartner, nmax, newmax, "concrete/links:partner");
-  memory->create(newvalues, nmax, newmax * NVALUE, "concrete/links:values");
-  for (int i = 0; i < nmax; i++) {
-    if (npartner[i] <= 0) continue;
-    memcpy(newpartner[i], partner[i], sizeof(tagint) * npartner[i]);
-    memcpy(newvalues[i], values[i], sizeof(double) * NVALUE * npartner[i]);
+  memory->grow(capacity, newnmax, "concrete/links:capacity");
+  memory->grow(offset, newnmax, "concrete/links:offset");
+  for (int i = nmax; i < newnmax; i++) {
+    npartner[i] = capacity[i] = 0;
+    offset[i] = 0;
   }
-  memory->destroy(partner);
-  memory->destroy(values);
-  partner = newpartner;
-  values = newvalues;
-  maxlink = newmax;
-  maxexchange = 1 + maxlink * (1 + NVALUE);
+  nmax = newnmax;
 }
 
 /* ---------------------------------------------------------------------- */
 
-int FixConcreteLinks::add_link(int i, tagint tag, double d0)
+void FixConcreteLinks::add_link(int i, tagint partner, double d0)
 {
-  if (npartner[i] == maxlink) grow_links(2 * maxlink);
-  const int k = npartner[i]++;
-  partner[i][k] = tag;
-  double *v = &values[i][k * NVALUE];
-  for (int m = 0; m < NVALUE; m++) v[m] = 0.0;
-  v[D0] = d0;
-  v[STATE] = INTACT;
+  Link *block = reserve(i, npartner[i] + 1);
+  Link &l = block[npartner[i]++];
+  l = Link();
+  l.partner = partner;
+  l.state = INTACT;
+  l.d0 = d0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixConcreteLinks::find(int i, tagint partner)
+{
+  const Link *block = links_of(i);
+  int lo = 0, hi = npartner[i];
+  while (lo < hi) {
+    const int mid = (lo + hi) / 2;
+    if (block[mid].partner < partner) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo < npartner[i] && block[lo].partner == partner ? lo : -1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixConcreteLinks::insert_contact(int i, tagint partner)
+{
+  Link *block = reserve(i, npartner[i] + 1);
+  int k = npartner[i];
+  while (k > 0 && block[k - 1].partner > partner) {
+    block[k] = block[k - 1];
+    k--;
+  }
+  block[k] = Link();
+  block[k].partner = partner;
+  block[k].state = CONTACT;
+  npartner[i]++;
   return k;
 }
 
@@ -118,19 +186,14 @@ int FixConcreteLinks::add_link(int i, tagint tag, double d0)
 
 void FixConcreteLinks::sort_links(int i)
 {
-  // insertion sort: a few dozen links per atom, done once
-  double tmp[NVALUE];
-  for (int k = 1; k < npartner[i]; k++) {
-    const tagint t = partner[i][k];
-    memcpy(tmp, &values[i][k * NVALUE], sizeof(tmp));
-    int m = k - 1;
-    for (; m >= 0 && partner[i][m] > t; m--) {
-      partner[i][m + 1] = partner[i][m];
-      memcpy(&values[i][(m + 1) * NVALUE], &values[i][m * NVALUE], sizeof(tmp));
-    }
-    partner[i][m + 1] = t;
-    memcpy(&values[i][(m + 1) * NVALUE], tmp, sizeof(tmp));
-  }
+  Link *block = links_of(i);
+  std::sort(block, block + npartner[i], [](const Link &a, const Link &b) {
+    return a.partner < b.partner || (a.partner == b.partner && a.d0 < b.d0);
+  });
+  // periodic images of one partner: keep the closest
+  Link *end = std::unique(block, block + npartner[i],
+                          [](const Link &a, const Link &b) { return a.partner == b.partner; });
+  npartner[i] = end - block;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -140,20 +203,23 @@ void FixConcreteLinks::clear()
   for (int i = 0; i < atom->nlocal; i++) npartner[i] = 0;
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   atom i moves to slot j: j takes over i's block (i is overwritten or discarded next)
+------------------------------------------------------------------------- */
 
 void FixConcreteLinks::copy_arrays(int i, int j, int /*delflag*/)
 {
   npartner[j] = npartner[i];
-  memcpy(partner[j], partner[i], sizeof(tagint) * npartner[i]);
-  memcpy(values[j], values[i], sizeof(double) * NVALUE * npartner[i]);
+  capacity[j] = capacity[i];
+  offset[j] = offset[i];
 }
 
 /* ---------------------------------------------------------------------- */
 
 void FixConcreteLinks::set_arrays(int i)
 {
-  npartner[i] = 0;
+  npartner[i] = capacity[i] = 0;
+  offset[i] = 0;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -162,10 +228,17 @@ int FixConcreteLinks::pack_exchange(int i, double *buf)
 {
   int m = 0;
   buf[m++] = npartner[i];
+  const Link *block = links_of(i);
   for (int k = 0; k < npartner[i]; k++) {
-    buf[m++] = ubuf(partner[i][k]).d;
-    memcpy(&buf[m], &values[i][k * NVALUE], sizeof(double) * NVALUE);
-    m += NVALUE;
+    const Link &l = block[k];
+    buf[m++] = ubuf(l.partner).d;
+    buf[m++] = l.state;
+    buf[m++] = l.d0;
+    buf[m++] = l.fs[0];
+    buf[m++] = l.fs[1];
+    buf[m++] = l.fs[2];
+    buf[m++] = l.umax;
+    buf[m++] = l.strength;
   }
   return m;
 }
@@ -176,12 +249,19 @@ int FixConcreteLinks::unpack_exchange(int nlocal, double *buf)
 {
   int m = 0;
   const int n = static_cast<int>(buf[m++]);
-  if (n > maxlink) grow_links(n);
+  npartner[nlocal] = capacity[nlocal] = 0;    // the slot's previous owner left its block
+  Link *block = reserve(nlocal, n);
   npartner[nlocal] = n;
   for (int k = 0; k < n; k++) {
-    partner[nlocal][k] = static_cast<tagint>(ubuf(buf[m++]).i);
-    memcpy(&values[nlocal][k * NVALUE], &buf[m], sizeof(double) * NVALUE);
-    m += NVALUE;
+    Link &l = block[k];
+    l.partner = static_cast<tagint>(ubuf(buf[m++]).i);
+    l.state = static_cast<int>(buf[m++]);
+    l.d0 = buf[m++];
+    l.fs[0] = buf[m++];
+    l.fs[1] = buf[m++];
+    l.fs[2] = buf[m++];
+    l.umax = buf[m++];
+    l.strength = buf[m++];
   }
   return m;
 }
@@ -231,7 +311,7 @@ void FixConcreteLinks::unpack_restart(int nlocal, int nth)
 
 int FixConcreteLinks::size_restart(int i)
 {
-  return 2 + npartner[i] * (1 + NVALUE);
+  return 2 + npartner[i] * NPACK;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -240,12 +320,13 @@ int FixConcreteLinks::maxsize_restart()
 {
   int localmax = 0;
   for (int i = 0; i < atom->nlocal; i++) localmax = MAX(localmax, npartner[i]);
-  return 2 + localmax * (1 + NVALUE);
+  return 2 + localmax * NPACK;
 }
 
 /* ---------------------------------------------------------------------- */
 
 double FixConcreteLinks::memory_usage()
 {
-  return (double) nmax * (sizeof(int) + maxlink * (sizeof(tagint) + NVALUE * sizeof(double)));
+  return (double) nmax * (2 * sizeof(int) + sizeof(bigint)) +
+      (double) pool.capacity() * sizeof(Link);
 }

@@ -1,11 +1,17 @@
 /* -*- c++ -*- ----------------------------------------------------------
-   concrete-dem: the store of cohesive links of pair_style concrete.
+   concrete-dem: the store of cohesive links (and contacts) of pair_style concrete.
 
-   Each atom keeps the global IDs of its link partners and the state of each link (reference
-   distance, shear force, softening state). Both atoms of a link hold a copy; the pair style
-   updates both copies with the same arithmetic (pair ordered by atom ID), so they agree
-   on every rank. The arrays migrate with their atoms and go into restart files, together with
-   the global "links created" flag.
+   Each link is stored once, on the atom with the lower ID, as a slot holding the partner's
+   ID and the link's state (reference distance, shear force, softening state). The pair
+   style computes it once, on the rank that owns that atom, and the force on the partner
+   reaches its owner by reverse communication. Contacts between elements that were never
+   linked are slots of state CONTACT, kept only while the elements touch.
+
+   Slots live in one pool; each atom owns a block of it (offset, capacity). Atoms that move,
+   migrate or gain a contact leave holes behind; the pool is compacted after a reneighboring
+   when the holes outweigh the live slots, so memory stays close to the slots in use. The
+   blocks migrate with their atoms and go into restart files, together with the global
+   "links created" flag.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -19,21 +25,32 @@ FixStyle(CONCRETE_LINKS,FixConcreteLinks);
 
 #include "fix.h"
 
+#include <vector>
+
 namespace LAMMPS_NS {
 
 class FixConcreteLinks : public Fix {
  public:
-  // per-link values
-  enum { D0, FSX, FSY, FSZ, UMAX, STRENGTH, STATE, NVALUE };
-  // states stored in STATE: a cohesive link (intact, softening, broken for good) or a contact
-  // between elements that were never linked, kept only while they touch
+  // states of a slot: a cohesive link (intact, softening, broken for good) or a contact
+  // between elements that were never linked
   enum { INTACT = 0, SOFTENING = 1, BROKEN = 2, CONTACT = 3 };
+
+  struct Link {
+    tagint partner;       // ID of the other atom (higher than the owner's)
+    int state;            // INTACT, SOFTENING, BROKEN or CONTACT
+    double d0;            // reference distance at creation (0 for a contact)
+    double fs[3];         // shear force on the partner
+    double umax;          // largest extension reached after rupture onset (0 before)
+    double strength;      // T S fixed at rupture onset (0 before)
+  };
+  // doubles per slot in exchange and restart buffers
+  static constexpr int NPACK = 8;
 
   FixConcreteLinks(class LAMMPS *, int, char **);
   ~FixConcreteLinks() override;
   int setmask() override;
   void setup_post_neighbor() override;
-  void post_neighbor() override {}
+  void post_neighbor() override;
 
   double memory_usage() override;
   void grow_arrays(int) override;
@@ -48,23 +65,35 @@ class FixConcreteLinks : public Fix {
   int size_restart(int) override;
   int maxsize_restart() override;
 
-  // adds a link of atom i to partner with reference distance d0; returns the slot
-  int add_link(int i, tagint partner, double d0);
-  // orders the links of atom i by partner ID
+  // the slots of local atom i: links_of(i)[0 .. npartner[i]-1], ordered by partner ID;
+  // valid until the next add_link() or insert_contact()
+  Link *links_of(int i) { return pool.data() + offset[i]; }
+  // appends a link of atom i (order restored by sort_links)
+  void add_link(int i, tagint partner, double d0);
+  // the slot of partner in atom i's block, or -1
+  int find(int i, tagint partner);
+  // inserts a contact slot for partner at its place in the ID order; returns the slot
+  int insert_contact(int i, tagint partner);
+  // orders the links of atom i by partner ID, one per partner (the closest periodic image)
   void sort_links(int i);
-  // removes all links of all local atoms
+  // removes all slots of all local atoms
   void clear();
+  // rewrites the pool with the blocks of the local atoms only
+  void compact();
 
-  int *npartner;          // # of links of each atom (intact and broken)
-  tagint **partner;       // global IDs of the partners
-  double **values;        // NVALUE values per link, slot k at values[i][k*NVALUE]
-  int maxlink;            // allocated slots per atom
-  int links_created;      // 1 once the pair style created the links (kept in restarts)
+  int *npartner;      // # of slots of each atom
+  int links_created;  // 1 once the pair style created the links (kept in restarts)
   class PairConcrete *pair;
 
  private:
   int nmax;
-  void grow_links(int newmax);
+  int *capacity;                 // slots reserved for each atom
+  bigint *offset;                // start of each atom's block in the pool
+  std::vector<Link> pool;
+  int maxpartner;                // largest npartner seen, for the exchange buffer size
+
+  Link *reserve(int i, int n);    // room for n slots in atom i's block, keeping its slots
+  void note_count(int n);
 };
 
 }    // namespace LAMMPS_NS

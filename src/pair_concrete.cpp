@@ -27,7 +27,17 @@ using namespace ConcreteDEM;
 
 enum { RATE_NONE, RATE_CEB, RATE_MALVAR, RATE_HENTZ };
 // entries of the global vector seen by "compute pair concrete"
-enum { LINKS_CREATED, LINKS_INTACT, LINKS_BROKEN, LINKS_SOFTENING, CONTACTS, NCOUNTS };
+enum { LINKS_CREATED, LINKS_INTACT, LINKS_BROKEN, LINKS_SOFTENING, CONTACTS, DT_CRITICAL, NCOUNTS };
+// what reverse communication carries
+enum { REVERSE_FORCES, REVERSE_STIFFNESS };
+// the run warns when the time step exceeds this fraction of the critical time step estimate
+static constexpr double DT_FRACTION = 0.5;
+static constexpr double BIG = 1.0e300;
+// with rotations, a shear spring at lever arm l turns an element of inertia 2/5 m R^2: it
+// weighs like a translational stiffness 2.5 Ks (l/R)^2
+static constexpr double ROTATIONAL_WEIGHT = 2.5;
+
+using Link = FixConcreteLinks::Link;
 
 static constexpr double DEG2RAD = PI / 180.0;
 
@@ -35,13 +45,18 @@ static constexpr double DEG2RAD = PI / 180.0;
 
 PairConcrete::PairConcrete(LAMMPS *lmp) :
     Pair(lmp), gamma(1.0), links_setup(1), rate_kind(RATE_NONE), coeffs(nullptr),
-    kn_scale(nullptr), ratio(nullptr), tan_phi_i(nullptr), tan_phi_c(nullptr), maxrad(0.0),
-    links(nullptr), list_create(nullptr)
+    kn_scale(nullptr), ratio(nullptr), tan_phi_i(nullptr), tan_phi_c(nullptr), rotation(0),
+    maxrad(0.0), dt_critical(0.0), links(nullptr), list_create(nullptr), candidates_built(-1),
+    reverse_mode(REVERSE_FORCES), stiffness(nullptr), nmax_stiffness(0)
 {
   single_enable = 0;
   restartinfo = 1;
   no_virial_fdotr_compute = 1;    // forces act on owned atoms only: tallied per link
   finitecutflag = 1;
+  // links are computed once, on the rank of the atom with the lower ID; forces on the partner
+  // (and per-atom energy and virial) return to its owner by reverse communication, done by
+  // LAMMPS with newton on and by the pair style itself with newton off
+  comm_reverse = comm_reverse_off = 3 + 3 + 1 + 6;
   rate_args[0] = rate_args[1] = rate_args[2] = 0.0;
 
   nextra = NCOUNTS;
@@ -60,6 +75,7 @@ PairConcrete::PairConcrete(LAMMPS *lmp) :
 PairConcrete::~PairConcrete()
 {
   delete[] pvector;
+  memory->destroy(stiffness);
   if (modify->get_fix_by_id(links_id)) modify->delete_fix(links_id);
   if (modify->get_fix_by_id(dummy_id)) modify->delete_fix(dummy_id);
   if (allocated) {
@@ -102,6 +118,7 @@ void PairConcrete::settings(int narg, char **arg)
   if (gamma < 1.0) error->all(FLERR, "Pair style concrete: gamma = {} must be >= 1", gamma);
 
   links_setup = 1;
+  rotation = 0;
   rate_kind = RATE_NONE;
   int iarg = 2;
   while (iarg < narg) {
@@ -110,8 +127,10 @@ void PairConcrete::settings(int narg, char **arg)
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style concrete rotation", error);
       const std::string val = arg[iarg + 1];
       if (val == "yes")
-        error->all(FLERR, "Pair style concrete: 'rotation yes' is not available in this version");
-      else if (val != "no")
+        rotation = 1;
+      else if (val == "no")
+        rotation = 0;
+      else
         error->all(FLERR, "Pair style concrete: rotation '{}' must be 'no' or 'yes'", val);
       iarg += 2;
     } else if (key == "links") {
@@ -274,9 +293,17 @@ void PairConcrete::init_style()
   for (int i = 0; i < atom->nlocal; i++) onemax = MAX(onemax, atom->radius[i]);
   MPI_Allreduce(&onemax, &maxrad, 1, MPI_DOUBLE, MPI_MAX, world);
 
+  if (rotation && (!atom->omega_flag || !atom->torque_flag))
+    error->all(FLERR, "Pair style concrete: 'rotation yes' requires atom attributes omega and "
+                      "torque (atom_style sphere)");
+
+  // contacts: a full list of pairs within Ra + Rb + skin, so that every pair is seen by the
+  // rank that owns its atom with the lower ID
+  neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_FULL);
   // occasional full list out to the interaction range, for link creation
   auto req = neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
   req->set_id(1);
+  candidates_built = -1;
 
   if (!links) {
     links = dynamic_cast<FixConcreteLinks *>(
@@ -290,8 +317,10 @@ void PairConcrete::init_style()
 
 void PairConcrete::init_list(int id, NeighList *ptr)
 {
-  if (id == 1) list_create = ptr;
-  else list = ptr;
+  if (id == 1)
+    list_create = ptr;
+  else
+    list = ptr;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -322,7 +351,7 @@ void PairConcrete::create_links_if_requested()
   if (!links_setup || links->links_created) return;
 
   neighbor->build_one(list_create);
-  links->clear();
+  links->clear();    // contacts of a compaction run become links or are dropped
 
   double **x = atom->x;
   double *radius = atom->radius;
@@ -332,22 +361,21 @@ void PairConcrete::create_links_if_requested()
   int *numneigh = list_create->numneigh;
   int **firstneigh = list_create->firstneigh;
 
+  // each link once, on the atom with the lower ID
   for (int ii = 0; ii < inum; ii++) {
     const int i = ilist[ii];
     for (int jj = 0; jj < numneigh[i]; jj++) {
       const int j = firstneigh[i][jj] & NEIGHMASK;
+      if (tag[j] <= tag[i]) continue;
       const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
       const double D = sqrt(dx * dx + dy * dy + dz * dz);
-      if (D > gamma * (radius[i] + radius[j])) continue;
-      bool seen = false;    // a periodic image of a partner already linked
-      for (int k = 0; k < links->npartner[i]; k++) seen |= links->partner[i][k] == tag[j];
-      if (!seen) links->add_link(i, tag[j], D);
+      if (D <= gamma * (radius[i] + radius[j])) links->add_link(i, tag[j], D);
     }
   }
-  // partners in ID order: the sums over links do not depend on the neighbor list, so the
-  // same assembly gives the same numbers on any number of ranks
+  // partners in ID order, one link per partner (the closest periodic image)
   for (int i = 0; i < atom->nlocal; i++) links->sort_links(i);
   links->links_created = 1;
+  candidates_built = -1;
 
   double one[NCOUNTS], counts[NCOUNTS];
   count_links_local(one);
@@ -358,23 +386,70 @@ void PairConcrete::create_links_if_requested()
 }
 
 /* ----------------------------------------------------------------------
-   this rank's counts, each link counted on the atom with the lower ID
+   this rank's counts (each link is stored once)
 ------------------------------------------------------------------------- */
 
 void PairConcrete::count_links_local(double *one)
 {
-  constexpr int NV = FixConcreteLinks::NVALUE;
-  tagint *tag = atom->tag;
   for (int m = 0; m < NCOUNTS; m++) one[m] = 0.0;
   for (int i = 0; i < atom->nlocal; i++) {
+    const Link *block = links->links_of(i);
     for (int k = 0; k < links->npartner[i]; k++) {
-      if (links->partner[i][k] < tag[i]) continue;
-      const int state = static_cast<int>(links->values[i][k * NV + FixConcreteLinks::STATE]);
+      const int state = block[k].state;
+      if (state == FixConcreteLinks::CONTACT) continue;
       one[LINKS_CREATED] += 1.0;
       if (state == FixConcreteLinks::BROKEN) one[LINKS_BROKEN] += 1.0;
       else one[LINKS_INTACT] += 1.0;
       if (state == FixConcreteLinks::SOFTENING) one[LINKS_SOFTENING] += 1.0;
     }
+  }
+}
+
+/* ----------------------------------------------------------------------
+   pairs of the neighbor list that are not linked, once per neighbor build
+------------------------------------------------------------------------- */
+
+void PairConcrete::find_contact_candidates()
+{
+  tagint *tag = atom->tag;
+  const int inum = list->inum;
+  int *ilist = list->ilist;
+  int *numneigh = list->numneigh;
+  int **firstneigh = list->firstneigh;
+
+  candidates.clear();
+  for (int ii = 0; ii < inum; ii++) {
+    const int i = ilist[ii];
+    const Link *block = links->links_of(i);
+    for (int jj = 0; jj < numneigh[i]; jj++) {
+      const int j = firstneigh[i][jj] & NEIGHMASK;
+      if (tag[j] <= tag[i]) continue;
+      const int k = links->find(i, tag[j]);
+      if (k >= 0 && block[k].state != FixConcreteLinks::CONTACT) continue;
+      candidates.push_back(i);
+      candidates.push_back(j);
+    }
+  }
+  candidates_built = neighbor->lastcall;
+}
+
+/* ----------------------------------------------------------------------
+   a contact slot for every pair of never-linked elements that touch (Section 4)
+------------------------------------------------------------------------- */
+
+void PairConcrete::detect_contacts()
+{
+  if (candidates_built != neighbor->lastcall) find_contact_candidates();
+  double **x = atom->x;
+  double *radius = atom->radius;
+  tagint *tag = atom->tag;
+  const int n = candidates.size();
+  for (int c = 0; c < n; c += 2) {
+    const int i = candidates[c], j = candidates[c + 1];
+    const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+    const double radsum = radius[i] + radius[j];
+    if (dx * dx + dy * dy + dz * dz >= radsum * radsum) continue;
+    if (links->find(i, tag[j]) < 0) links->insert_contact(i, tag[j]);
   }
 }
 
@@ -387,110 +462,292 @@ void PairConcrete::compute(int eflag, int vflag)
   double **x = atom->x;
   double **v = atom->v;
   double **f = atom->f;
+  double **omega = atom->omega;
+  double **torque = atom->torque;
   double *radius = atom->radius;
   tagint *tag = atom->tag;
   int *type = atom->type;
   const int nlocal = atom->nlocal;
-  const double dt = update->dt;
+  const int nall = nlocal + atom->nghost;
+  const bool newton = force->newton_pair;
   // history does not move during setup: the stored shear force already holds the increment
   // of the last step, so setup (of a run or after read_restart) reproduces the last forces
   const bool advance = !update->setupflag;
-  const double dt_shear = advance ? dt : 0.0;
-  constexpr int NV = FixConcreteLinks::NVALUE;
+  const double dt_shear = advance ? update->dt : 0.0;
+  const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
+  const bool rate_on = rate.edot_s > 0.0;
+
+  // with newton off LAMMPS neither clears nor returns forces on ghost atoms
+  if (!newton) {
+    for (int i = nlocal; i < nall; i++) {
+      f[i][0] = f[i][1] = f[i][2] = 0.0;
+      if (rotation) torque[i][0] = torque[i][1] = torque[i][2] = 0.0;
+      if (eflag_atom) eatom[i] = 0.0;
+      if (vflag_atom)
+        for (int m = 0; m < 6; m++) vatom[i][m] = 0.0;
+    }
+  }
+
+  detect_contacts();
 
   double contacts = 0.0;
-
   for (int i = 0; i < nlocal; i++) {
-    for (int k = 0; k < links->npartner[i]; k++) {
-      const tagint jtag = links->partner[i][k];
-      int j = atom->map(jtag);
+    const int nslot = links->npartner[i];
+    if (nslot == 0) continue;
+    Link *block = links->links_of(i);
+    const Vec3 xi = {x[i][0], x[i][1], x[i][2]};
+    const Vec3 vi = {v[i][0], v[i][1], v[i][2]};
+    const int it = type[i];
+    int kept = 0;
+    for (int k = 0; k < nslot; k++) {
+      Link &l = block[k];
+      int j = atom->map(l.partner);
       if (j < 0)
         error->one(FLERR,
                    "Pair style concrete: partner {} of atom {} is not an owned or ghost atom on "
                    "this rank: the communication cutoff is too short for the longest link; "
                    "increase it with 'comm_modify cutoff'",
-                   jtag, tag[i]);
-      j = domain->closest_image(i, j);
+                   l.partner, tag[i]);
+      if (periodic) j = domain->closest_image(i, j);
 
-      // pair ordered by atom ID so both copies of the link see the same numbers
-      const bool i_is_a = tag[i] < jtag;
-      const int a = i_is_a ? i : j, b = i_is_a ? j : i;
-      const Vec3 dx = {x[b][0] - x[a][0], x[b][1] - x[a][1], x[b][2] - x[a][2]};
-      const Vec3 dv = {v[b][0] - v[a][0], v[b][1] - v[a][1], v[b][2] - v[a][2]};
+      // a = i (the lower ID), b = j
+      const Vec3 dx = Vec3{x[j][0], x[j][1], x[j][2]} - xi;
+      const Vec3 dv = Vec3{v[j][0], v[j][1], v[j][2]} - vi;
       const double D = norm(dx);
       const Vec3 n = (1.0 / D) * dx;
-
-      const int it = type[a], jt = type[b];
+      const int jt = type[j];
       const Coeffs &cf = coeffs[it][jt];
-      const double S = interaction_surface(radius[a], radius[b]);
+      const double S = interaction_surface(radius[i], radius[j]);
+      const double rsum = radius[i] + radius[j];
 
-      double *lv = &links->values[i][k * NV];
-      const double D0 = lv[FixConcreteLinks::D0];
-      const int state0 = static_cast<int>(lv[FixConcreteLinks::STATE]);
-      LinkNormalState st;
-      st.u_max = lv[FixConcreteLinks::UMAX];
-      st.strength = lv[FixConcreteLinks::STRENGTH];
-      st.softening = state0 == FixConcreteLinks::SOFTENING;
-      st.broken = state0 == FixConcreteLinks::BROKEN;
-      Vec3 Fs = {lv[FixConcreteLinks::FSX], lv[FixConcreteLinks::FSY], lv[FixConcreteLinks::FSZ]};
+      // tangential velocity of b relative to a at the contact point, which divides the
+      // centre line in the ratio of the radii
+      Vec3 vt = dv - dot(dv, n) * n;
+      double la = 0.0, lb = 0.0;
+      if (rotation) {
+        la = D * radius[i] / rsum;
+        lb = D - la;
+        const Vec3 spin = la * Vec3{omega[i][0], omega[i][1], omega[i][2]} +
+            lb * Vec3{omega[j][0], omega[j][1], omega[j][2]};
+        vt = vt - cross(spin, n);
+      }
 
-      const Vec3 vt = dv - dot(dv, n) * n;    // no spin terms: rotations are inhibited
+      Vec3 Fs = {l.fs[0], l.fs[1], l.fs[2]};
+      int state = l.state;
       double N = 0.0, energy = 0.0;
-      if (!st.broken) {
-        const double Kn = kn_scale[it][jt] * S / D0;
+      LinkNormalState st;
+      st.u_max = l.umax;
+      st.strength = l.strength;
+      if (state == FixConcreteLinks::INTACT || state == FixConcreteLinks::SOFTENING) {
+        const double Kn = kn_scale[it][jt] * S / l.d0;
         const double Ks = ratio[it][jt] * Kn;
-        const double u = D - D0;
-        const double TS = cf.T * S * rate.dif(pair_strain_rate(dx, dv));
-        N = link_normal_force(u, Kn, TS, cf.zeta, st);
-        if (!st.broken) {
+        const double u = D - l.d0;
+        st.softening = state == FixConcreteLinks::SOFTENING;
+        // the rate law sets the strength until onset; then the branch is frozen (Section 5)
+        const double dif = rate_on && !st.softening ? rate.dif(pair_strain_rate(dx, dv)) : 1.0;
+        N = link_normal_force(u, Kn, cf.T * S * dif, cf.zeta, st);
+        if (st.broken) {
+          state = FixConcreteLinks::BROKEN;
+          Fs = {0.0, 0.0, 0.0};
+        } else {
+          state = st.softening ? FixConcreteLinks::SOFTENING : FixConcreteLinks::INTACT;
           Fs = update_shear(Fs, n, dt_shear * vt, Ks, link_shear_cap(cf.c, S, N, tan_phi_i[it][jt]));
           energy = 0.5 * N * u + (Ks > 0.0 ? 0.5 * dot(Fs, Fs) / Ks : 0.0);
-        } else {
-          Fs = {0.0, 0.0, 0.0};
         }
       }
-      if (st.broken) {
-        // a broken link acts as a contact with reference distance min(D0, Ra + Rb)
-        const double Dref = contact_reference_distance(radius[a] + radius[b], true, D0);
+      bool keep = true;
+      if (state == FixConcreteLinks::BROKEN || state == FixConcreteLinks::CONTACT) {
+        // contact only (Section 4); a broken link keeps the reference min(D0, Ra + Rb)
+        const double Dref =
+            contact_reference_distance(rsum, state == FixConcreteLinks::BROKEN, l.d0);
         const double Kn = kn_scale[it][jt] * S / Dref;
         const double Ks = ratio[it][jt] * Kn;
         N = contact_normal_force(D, Dref, Kn);
         if (N == 0.0) {
-          Fs = {0.0, 0.0, 0.0};
+          Fs = {0.0, 0.0, 0.0};    // separated: the shear history resets
+          keep = state == FixConcreteLinks::BROKEN;
         } else {
           Fs = update_shear(Fs, n, dt_shear * vt, Ks, contact_shear_cap(N, tan_phi_c[it][jt]));
           energy = 0.5 * N * (D - Dref) + (Ks > 0.0 ? 0.5 * dot(Fs, Fs) / Ks : 0.0);
-          if (i_is_a) contacts += 1.0;
+          contacts += 1.0;
         }
       }
 
       // force on b: -N n + Fs; on a the opposite
       const Vec3 fb = Fs - N * n;
-      const Vec3 fi = i_is_a ? (-1.0) * fb : fb;
-      f[i][0] += fi.x;
-      f[i][1] += fi.y;
-      f[i][2] += fi.z;
-      if (evflag) {
-        const double sgn = i_is_a ? -1.0 : 1.0;    // x_i - x_j
-        ev_tally_xyz_full(i, energy, 0.0, fi.x, fi.y, fi.z, sgn * dx.x, sgn * dx.y, sgn * dx.z);
+      f[i][0] -= fb.x;
+      f[i][1] -= fb.y;
+      f[i][2] -= fb.z;
+      f[j][0] += fb.x;
+      f[j][1] += fb.y;
+      f[j][2] += fb.z;
+      if (rotation) {
+        const Vec3 t = cross(n, Fs);
+        torque[i][0] -= la * t.x;
+        torque[i][1] -= la * t.y;
+        torque[i][2] -= la * t.z;
+        torque[j][0] -= lb * t.x;
+        torque[j][1] -= lb * t.y;
+        torque[j][2] -= lb * t.z;
       }
+      // tallied as with newton on: the partner's share returns by reverse communication
+      if (evflag)
+        ev_tally_xyz(i, j, nlocal, 1, energy, 0.0, -fb.x, -fb.y, -fb.z, -dx.x, -dx.y, -dx.z);
 
-      if (advance) {
-        lv[FixConcreteLinks::FSX] = Fs.x;
-        lv[FixConcreteLinks::FSY] = Fs.y;
-        lv[FixConcreteLinks::FSZ] = Fs.z;
-        lv[FixConcreteLinks::UMAX] = st.u_max;
-        lv[FixConcreteLinks::STRENGTH] = st.strength;
-        lv[FixConcreteLinks::STATE] = st.broken      ? FixConcreteLinks::BROKEN
-            : st.softening                           ? FixConcreteLinks::SOFTENING
-                                                     : FixConcreteLinks::INTACT;
+      if (!advance) {
+        kept++;
+        continue;
       }
+      if (!keep) continue;
+      l.fs[0] = Fs.x;
+      l.fs[1] = Fs.y;
+      l.fs[2] = Fs.z;
+      l.umax = st.u_max;
+      l.strength = st.strength;
+      l.state = state;
+      if (kept != k) block[kept] = l;
+      kept++;
     }
+    links->npartner[i] = kept;
+  }
+
+  if (!newton) {
+    reverse_mode = REVERSE_FORCES;
+    comm->reverse_comm(this);
   }
 
   // counts for "compute pair concrete" (summed over ranks by the compute)
   count_links_local(pvector);
   pvector[CONTACTS] = contacts;
+  if (update->setupflag) estimate_critical_timestep();
+  pvector[DT_CRITICAL] = comm->me == 0 ? dt_critical : 0.0;
+}
+
+/* ----------------------------------------------------------------------
+   critical time step of velocity Verlet, from a Gershgorin bound on the largest
+   eigenfrequency: w^2 <= max_i 2 K_i / m_i with K_i the sum over the links and contacts of
+   element i of max(Kn, Ks); dt_critical = min_i sqrt(2 m_i / K_i), exact for one link
+------------------------------------------------------------------------- */
+
+void PairConcrete::estimate_critical_timestep()
+{
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  if (atom->nmax > nmax_stiffness) {
+    memory->destroy(stiffness);
+    nmax_stiffness = atom->nmax;
+    memory->create(stiffness, nmax_stiffness, "pair:stiffness");
+  }
+  for (int i = 0; i < nall; i++) stiffness[i] = 0.0;
+
+  double **x = atom->x;
+  double *radius = atom->radius;
+  double *rmass = atom->rmass;
+  int *type = atom->type;
+  const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
+  for (int i = 0; i < nlocal; i++) {
+    const Link *block = links->links_of(i);
+    for (int k = 0; k < links->npartner[i]; k++) {
+      const Link &l = block[k];
+      int j = atom->map(l.partner);
+      if (j < 0) continue;    // compute() reports it
+      if (periodic) j = domain->closest_image(i, j);
+      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+      const double D = sqrt(dx * dx + dy * dy + dz * dz);
+      const double rsum = radius[i] + radius[j];
+      double dref = l.d0;
+      if (l.state == FixConcreteLinks::BROKEN || l.state == FixConcreteLinks::CONTACT) {
+        dref = contact_reference_distance(rsum, l.state == FixConcreteLinks::BROKEN, l.d0);
+        if (D >= dref) continue;    // not touching
+      }
+      const int it = type[i], jt = type[j];
+      const double Kn = kn_scale[it][jt] * interaction_surface(radius[i], radius[j]) / dref;
+      const double Ks = ratio[it][jt] * Kn;
+      double ki = MAX(Kn, Ks), kj = ki;
+      if (rotation) {
+        const double la = D * radius[i] / rsum, lb = D - la;
+        ki += ROTATIONAL_WEIGHT * Ks * (la * la) / (radius[i] * radius[i]);
+        kj += ROTATIONAL_WEIGHT * Ks * (lb * lb) / (radius[j] * radius[j]);
+      }
+      stiffness[i] += ki;
+      stiffness[j] += kj;
+    }
+  }
+  reverse_mode = REVERSE_STIFFNESS;
+  comm->reverse_comm(this);
+
+  double one = BIG;
+  for (int i = 0; i < nlocal; i++)
+    if (stiffness[i] > 0.0) one = MIN(one, sqrt(2.0 * rmass[i] / stiffness[i]));
+  double all;
+  MPI_Allreduce(&one, &all, 1, MPI_DOUBLE, MPI_MIN, world);
+  dt_critical = all < BIG ? all : 0.0;
+
+  if (comm->me == 0 && dt_critical > 0.0) {
+    const double dt = update->dt;
+    utils::logmesg(lmp, "pair concrete: critical time step estimate {:.6g}, time step {:.6g} = {:.3g} of it\n",
+                   dt_critical, dt, dt / dt_critical);
+    if (dt > DT_FRACTION * dt_critical)
+      error->warning(FLERR,
+                     "Pair style concrete: time step {:.6g} exceeds {} of the critical time step "
+                     "estimate {:.6g}; the run may be unstable",
+                     dt, DT_FRACTION, dt_critical);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+int PairConcrete::pack_reverse_comm(int n, int first, double *buf)
+{
+  int m = 0;
+  const int last = first + n;
+  if (reverse_mode == REVERSE_STIFFNESS) {
+    for (int i = first; i < last; i++) buf[m++] = stiffness[i];
+    return m;
+  }
+  double **f = atom->f;
+  double **torque = atom->torque;
+  for (int i = first; i < last; i++) {
+    buf[m++] = f[i][0];
+    buf[m++] = f[i][1];
+    buf[m++] = f[i][2];
+    if (rotation) {
+      buf[m++] = torque[i][0];
+      buf[m++] = torque[i][1];
+      buf[m++] = torque[i][2];
+    }
+    if (eflag_atom) buf[m++] = eatom[i];
+    if (vflag_atom)
+      for (int k = 0; k < 6; k++) buf[m++] = vatom[i][k];
+  }
+  return m;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairConcrete::unpack_reverse_comm(int n, int *list, double *buf)
+{
+  int m = 0;
+  if (reverse_mode == REVERSE_STIFFNESS) {
+    for (int ii = 0; ii < n; ii++) stiffness[list[ii]] += buf[m++];
+    return;
+  }
+  double **f = atom->f;
+  double **torque = atom->torque;
+  for (int ii = 0; ii < n; ii++) {
+    const int j = list[ii];
+    f[j][0] += buf[m++];
+    f[j][1] += buf[m++];
+    f[j][2] += buf[m++];
+    if (rotation) {
+      torque[j][0] += buf[m++];
+      torque[j][1] += buf[m++];
+      torque[j][2] += buf[m++];
+    }
+    if (eflag_atom) eatom[j] += buf[m++];
+    if (vflag_atom)
+      for (int k = 0; k < 6; k++) vatom[j][k] += buf[m++];
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -499,46 +756,43 @@ void PairConcrete::compute(int eflag, int vflag)
 
 void PairConcrete::link_view(int i, int k, LinkView &view)
 {
-  constexpr int NV = FixConcreteLinks::NVALUE;
   double **x = atom->x;
   double *radius = atom->radius;
   tagint *tag = atom->tag;
   int *type = atom->type;
-  const tagint jtag = links->partner[i][k];
-  int j = atom->map(jtag);
+  const Link &l = links->links_of(i)[k];
+  int j = atom->map(l.partner);
   if (j < 0)
     error->one(FLERR, "Pair style concrete: partner {} of atom {} is not an owned or ghost atom",
-               jtag, tag[i]);
+               l.partner, tag[i]);
   j = domain->closest_image(i, j);
-  const bool i_is_a = tag[i] < jtag;
-  const int a = i_is_a ? i : j, b = i_is_a ? j : i;
-  const Vec3 dx = {x[b][0] - x[a][0], x[b][1] - x[a][1], x[b][2] - x[a][2]};
-  const double *lv = &links->values[i][k * NV];
+  const Vec3 dx = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
 
-  view.tag_a = tag[a];
-  view.tag_b = tag[b];
-  view.state = static_cast<int>(lv[FixConcreteLinks::STATE]);
-  view.D0 = lv[FixConcreteLinks::D0];
+  view.tag_a = tag[i];
+  view.tag_b = l.partner;
+  view.state = l.state;
+  view.D0 = l.d0;
   view.D = norm(dx);
-  view.Fs = norm(Vec3{lv[FixConcreteLinks::FSX], lv[FixConcreteLinks::FSY], lv[FixConcreteLinks::FSZ]});
-  view.u_max = lv[FixConcreteLinks::UMAX];
-  view.strength = lv[FixConcreteLinks::STRENGTH];
+  view.Fs = norm(Vec3{l.fs[0], l.fs[1], l.fs[2]});
+  view.u_max = l.umax;
+  view.strength = l.strength;
 
-  const int it = type[a], jt = type[b];
-  const double S = interaction_surface(radius[a], radius[b]);
-  const double rsum = radius[a] + radius[b];
-  if (view.state == FixConcreteLinks::INTACT || view.state == FixConcreteLinks::SOFTENING) {
-    const double Kn = kn_scale[it][jt] * S / view.D0;
+  const int it = type[i], jt = type[j];
+  const double S = interaction_surface(radius[i], radius[j]);
+  const double rsum = radius[i] + radius[j];
+  if (l.state == FixConcreteLinks::INTACT) {
+    // after compute() an intact link is below its strength: elastic
+    view.N = kn_scale[it][jt] * S / l.d0 * (view.D - l.d0);
+  } else if (l.state == FixConcreteLinks::SOFTENING) {
     LinkNormalState st;    // a copy: the stored state does not change
-    st.u_max = view.u_max;
-    st.strength = view.strength;
-    st.softening = view.state == FixConcreteLinks::SOFTENING;
-    // an intact link after compute() is below its strength: elastic
-    view.N = st.softening ? link_normal_force(view.D - view.D0, Kn, st.strength, coeffs[it][jt].zeta, st)
-                          : Kn * (view.D - view.D0);
+    st.u_max = l.umax;
+    st.strength = l.strength;
+    st.softening = true;
+    view.N = link_normal_force(view.D - l.d0, kn_scale[it][jt] * S / l.d0, l.strength,
+                               coeffs[it][jt].zeta, st);
   } else {
-    const bool was_linked = view.state == FixConcreteLinks::BROKEN;
-    const double Dref = contact_reference_distance(rsum, was_linked, view.D0);
+    const bool was_linked = l.state == FixConcreteLinks::BROKEN;
+    const double Dref = contact_reference_distance(rsum, was_linked, l.d0);
     view.N = contact_normal_force(view.D, Dref, kn_scale[it][jt] * S / Dref);
   }
 }
@@ -581,6 +835,7 @@ void PairConcrete::write_restart_settings(FILE *fp)
 {
   fwrite(&gamma, sizeof(double), 1, fp);
   fwrite(&links_setup, sizeof(int), 1, fp);
+  fwrite(&rotation, sizeof(int), 1, fp);
   fwrite(&rate_kind, sizeof(int), 1, fp);
   fwrite(rate_args, sizeof(double), 3, fp);
 }
@@ -592,11 +847,13 @@ void PairConcrete::read_restart_settings(FILE *fp)
   if (comm->me == 0) {
     utils::sfread(FLERR, &gamma, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &links_setup, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &rotation, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, &rate_kind, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, rate_args, sizeof(double), 3, fp, nullptr, error);
   }
   MPI_Bcast(&gamma, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&links_setup, 1, MPI_INT, 0, world);
+  MPI_Bcast(&rotation, 1, MPI_INT, 0, world);
   MPI_Bcast(&rate_kind, 1, MPI_INT, 0, world);
   MPI_Bcast(rate_args, 3, MPI_DOUBLE, 0, world);
   set_rate_law();
@@ -606,5 +863,6 @@ void PairConcrete::read_restart_settings(FILE *fp)
 
 double PairConcrete::memory_usage()
 {
-  return Pair::memory_usage();
+  return Pair::memory_usage() + (double) candidates.capacity() * sizeof(int) +
+      (double) nmax_stiffness * sizeof(double);
 }

@@ -19,6 +19,7 @@ PairStyle(concrete,PairConcrete);
 #include "pair.h"
 
 #include <string>
+#include <vector>
 
 namespace LAMMPS_NS {
 
@@ -37,6 +38,8 @@ class PairConcrete : public Pair {
   void write_restart_settings(FILE *) override;
   void read_restart_settings(FILE *) override;
   double memory_usage() override;
+  int pack_reverse_comm(int, int, double *) override;
+  void unpack_reverse_comm(int, int *, double *) override;
 
   void create_links_if_requested();
 
@@ -72,15 +75,27 @@ class PairConcrete : public Pair {
   double **ratio;               // Ks / Kn
   double **tan_phi_i, **tan_phi_c;
 
+  int rotation;                 // 1: spin terms in the contact-point velocity, torques
   double maxrad;                // largest radius of all atoms at init
+  double dt_critical;           // estimate of the critical time step, at the last setup
   class FixConcreteLinks *links;
   std::string links_id, dummy_id;
   class NeighList *list_create;    // occasional list for link creation
+
+  // pairs (i, j) of the neighbor list, tag i < tag j, that are not linked: they may touch
+  std::vector<int> candidates;
+  bigint candidates_built;         // neighbor build they come from (-1: stale)
+  int reverse_mode;                // what pack/unpack_reverse_comm carry
+  double *stiffness;               // per atom: sum of link stiffnesses, for dt_critical
+  int nmax_stiffness;
 
   void allocate();
   void check_coeffs(const Coeffs &, const std::string &where);
   void set_rate_law();
   void count_links_local(double *counts);
+  void find_contact_candidates();
+  void detect_contacts();
+  void estimate_critical_timestep();
 };
 
 }    // namespace LAMMPS_NS
