@@ -5,6 +5,8 @@
 
 #include "lammpsplugin.h"
 
+#include "compute_damage_atom.h"
+#include "compute_link_local.h"
 #include "fix_concrete_links.h"
 #include "pair_concrete.h"
 #include "version.h"
@@ -19,6 +21,16 @@ static Pair *concrete_creator(LAMMPS *lmp)
 static Fix *concrete_links_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixConcreteLinks(lmp, argc, argv);
+}
+
+static Compute *damage_atom_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputeDamageAtom(lmp, argc, argv);
+}
+
+static Compute *link_local_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new ComputeLinkLocal(lmp, argc, argv);
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -40,5 +52,17 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "CONCRETE_LINKS";
   plugin.info = "concrete-dem: link store of pair style concrete (internal)";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &concrete_links_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "damage/atom";
+  plugin.info = "concrete-dem: per-element damage, broken links / initial links";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &damage_atom_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "compute";
+  plugin.name = "link/local";
+  plugin.info = "concrete-dem: per-link data of pair style concrete for dump local";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &link_local_creator;
   (*register_plugin)(&plugin, lmp);
 }
