@@ -77,3 +77,35 @@ def test_fabric_tensor_of_cubic_directions_is_isotropic():
     x = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
     f = fabric_tensor(x, np.array([[0, 1], [0, 2], [0, 3]]))
     np.testing.assert_allclose(f, np.eye(3) / 3)
+
+
+LOCAL = """ITEM: TIMESTEP
+0
+ITEM: NUMBER OF ENTRIES
+2
+ITEM: BOX BOUNDS ff ff ff
+0 1
+0 1
+0 1
+ITEM: ENTRIES c_ll[1] c_ll[2] c_ll[3]
+1 2 0
+1 3 2
+ITEM: TIMESTEP
+5
+ITEM: NUMBER OF ENTRIES
+0
+ITEM: BOX BOUNDS ff ff ff
+0 1
+0 1
+0 1
+ITEM: ENTRIES c_ll[1] c_ll[2] c_ll[3]
+"""
+
+
+def test_read_dump_local_with_an_empty_frame(tmp_path):
+    # what compute link/local writes through dump local; a group without links gives no rows
+    (tmp_path / "d").write_text(LOCAL)
+    first, empty = read_dump(tmp_path / "d")
+    np.testing.assert_array_equal(first["columns"]["c_ll[3]"], [0, 2])
+    assert empty["timestep"] == 5 and empty["natoms"] == 0
+    assert len(empty["columns"]["c_ll[1]"]) == 0
