@@ -101,13 +101,12 @@ void ComputeLinkLocal::compute_local()
 }
 
 /* ----------------------------------------------------------------------
-   count the rows of this rank (flag = 0) or fill them (flag = 1): each link from the copy
-   on its atom with the lower ID (an owned atom here), both atoms in the group
+   count the rows of this rank (flag = 0) or fill them (flag = 1): each link is stored once,
+   on its atom with the lower ID (an owned atom here); both atoms in the group
 ------------------------------------------------------------------------- */
 
 int ComputeLinkLocal::compute_links(int flag)
 {
-  constexpr int NV = FixConcreteLinks::NVALUE;
   tagint *tag = atom->tag;
   int *mask = atom->mask;
   const int nlocal = atom->nlocal;
@@ -116,10 +115,10 @@ int ComputeLinkLocal::compute_links(int flag)
   int m = 0;
   for (int i = 0; i < nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
+    const FixConcreteLinks::Link *block = store->links_of(i);
     for (int k = 0; k < store->npartner[i]; k++) {
-      const tagint jtag = store->partner[i][k];
-      if (jtag < tag[i]) continue;
-      const int state = static_cast<int>(store->values[i][k * NV + FixConcreteLinks::STATE]);
+      const tagint jtag = block[k].partner;
+      const int state = block[k].state;
       if (state == FixConcreteLinks::CONTACT && !with_contacts) continue;
       const int j = atom->map(jtag);
       if (j < 0)
