@@ -28,8 +28,8 @@ struct ParameterError : std::runtime_error {
 // The keywords of a material, in the order of MaterialParameters' fields.
 inline const std::array<const char *, 10> &parameter_keywords()
 {
-  static const std::array<const char *, 10> names = {"E",  "nu", "alpha", "beta",  "chi",
-                                                     "T",  "c",  "phi_i", "phi_c", "zeta"};
+  static const std::array<const char *, 10> names = {"E", "nu", "alpha", "beta",  "chi",
+                                                     "T", "c",  "phi_i", "phi_c", "zeta"};
   return names;
 }
 

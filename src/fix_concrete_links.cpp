@@ -159,8 +159,10 @@ int FixConcreteLinks::find(int i, tagint partner)
   int lo = 0, hi = npartner[i];
   while (lo < hi) {
     const int mid = (lo + hi) / 2;
-    if (block[mid].partner < partner) lo = mid + 1;
-    else hi = mid;
+    if (block[mid].partner < partner)
+      lo = mid + 1;
+    else
+      hi = mid;
   }
   return lo < npartner[i] && block[lo].partner == partner ? lo : -1;
 }
@@ -191,8 +193,9 @@ void FixConcreteLinks::sort_links(int i)
     return a.partner < b.partner || (a.partner == b.partner && a.d0 < b.d0);
   });
   // periodic images of one partner: keep the closest
-  Link *end = std::unique(block, block + npartner[i],
-                          [](const Link &a, const Link &b) { return a.partner == b.partner; });
+  Link *end = std::unique(block, block + npartner[i], [](const Link &a, const Link &b) {
+    return a.partner == b.partner;
+  });
   npartner[i] = end - block;
 }
 

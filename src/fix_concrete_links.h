@@ -36,12 +36,12 @@ class FixConcreteLinks : public Fix {
   enum { INTACT = 0, SOFTENING = 1, BROKEN = 2, CONTACT = 3 };
 
   struct Link {
-    tagint partner;       // ID of the other atom (higher than the owner's)
-    int state;            // INTACT, SOFTENING, BROKEN or CONTACT
-    double d0;            // reference distance at creation (0 for a contact)
-    double fs[3];         // shear force on the partner
-    double umax;          // largest extension reached after rupture onset (0 before)
-    double strength;      // T S fixed at rupture onset (0 before)
+    tagint partner;     // ID of the other atom (higher than the owner's)
+    int state;          // INTACT, SOFTENING, BROKEN or CONTACT
+    double d0;          // reference distance at creation (0 for a contact)
+    double fs[3];       // shear force on the partner
+    double umax;        // largest extension reached after rupture onset (0 before)
+    double strength;    // T S fixed at rupture onset (0 before)
   };
   // doubles per slot in exchange and restart buffers
   static constexpr int NPACK = 8;
@@ -81,16 +81,16 @@ class FixConcreteLinks : public Fix {
   // rewrites the pool with the blocks of the local atoms only
   void compact();
 
-  int *npartner;      // # of slots of each atom
-  int links_created;  // 1 once the pair style created the links (kept in restarts)
+  int *npartner;        // # of slots of each atom
+  int links_created;    // 1 once the pair style created the links (kept in restarts)
   class PairConcrete *pair;
 
  private:
   int nmax;
-  int *capacity;                 // slots reserved for each atom
-  bigint *offset;                // start of each atom's block in the pool
+  int *capacity;     // slots reserved for each atom
+  bigint *offset;    // start of each atom's block in the pool
   std::vector<Link> pool;
-  int maxpartner;                // largest npartner seen, for the exchange buffer size
+  int maxpartner;    // largest npartner seen, for the exchange buffer size
 
   Link *reserve(int i, int n);    // room for n slots in atom i's block, keeping its slots
   void note_count(int n);

@@ -44,9 +44,9 @@ static constexpr double DEG2RAD = PI / 180.0;
 /* ---------------------------------------------------------------------- */
 
 PairConcrete::PairConcrete(LAMMPS *lmp) :
-    Pair(lmp), gamma(1.0), links_setup(1), rate_kind(RATE_NONE), coeffs(nullptr),
-    kn_scale(nullptr), ratio(nullptr), tan_phi_i(nullptr), tan_phi_c(nullptr), rotation(0),
-    maxrad(0.0), dt_critical(0.0), links(nullptr), list_create(nullptr), candidates_built(-1),
+    Pair(lmp), gamma(1.0), links_setup(1), rate_kind(RATE_NONE), coeffs(nullptr), kn_scale(nullptr),
+    ratio(nullptr), tan_phi_i(nullptr), tan_phi_c(nullptr), rotation(0), maxrad(0.0),
+    dt_critical(0.0), links(nullptr), list_create(nullptr), candidates_built(-1),
     reverse_mode(REVERSE_FORCES), stiffness(nullptr), nmax_stiffness(0)
 {
   single_enable = 0;
@@ -113,7 +113,8 @@ void PairConcrete::allocate()
 void PairConcrete::settings(int narg, char **arg)
 {
   if (narg < 2 || strcmp(arg[0], "gamma") != 0)
-    error->all(FLERR, "Pair style concrete: expected 'gamma G' first (pair_style concrete gamma 1.5)");
+    error->all(FLERR,
+               "Pair style concrete: expected 'gamma G' first (pair_style concrete gamma 1.5)");
   gamma = utils::numeric(FLERR, arg[1], false, lmp);
   if (gamma < 1.0) error->all(FLERR, "Pair style concrete: gamma = {} must be >= 1", gamma);
 
@@ -165,13 +166,17 @@ void PairConcrete::settings(int narg, char **arg)
         while (iarg + 1 < narg) {
           const std::string opt = arg[iarg];
           int m = -1;
-          if (opt == "delta") m = 0;
-          else if (opt == "edot_s") m = 1;
-          else if (opt == "edot_t") m = 2;
+          if (opt == "delta")
+            m = 0;
+          else if (opt == "edot_s")
+            m = 1;
+          else if (opt == "edot_t")
+            m = 2;
           if (m < 0) break;
           rate_args[m] = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
           if (rate_args[m] <= 0.0)
-            error->all(FLERR, "Pair style concrete: rate hentz {} = {} must be > 0", opt, rate_args[m]);
+            error->all(FLERR, "Pair style concrete: rate hentz {} = {} must be > 0", opt,
+                       rate_args[m]);
           iarg += 2;
         }
         if (rate_args[2] <= rate_args[1])
@@ -237,7 +242,8 @@ void PairConcrete::coeff(int narg, char **arg)
   }
 
   Coeffs c;
-  double *field[] = {&c.E, &c.nu, &c.alpha, &c.beta, &c.chi, &c.T, &c.c, &c.phi_i, &c.phi_c, &c.zeta};
+  double *field[] = {&c.E, &c.nu, &c.alpha, &c.beta,  &c.chi,
+                     &c.T, &c.c,  &c.phi_i, &c.phi_c, &c.zeta};
   for (int k = 0; k < 10; k++) *field[k] = p.value[k];
   check_coeffs(c, where);
 
@@ -280,13 +286,15 @@ void PairConcrete::check_coeffs(const Coeffs &c, const std::string &where)
 void PairConcrete::init_style()
 {
   if (!atom->radius_flag || !atom->rmass_flag)
-    error->all(FLERR, "Pair style concrete requires atom attributes radius and rmass "
-                      "(atom_style sphere)");
+    error->all(FLERR,
+               "Pair style concrete requires atom attributes radius and rmass "
+               "(atom_style sphere)");
   if (comm->ghost_velocity == 0)
     error->all(FLERR, "Pair style concrete requires 'comm_modify vel yes'");
   if (atom->map_style == Atom::MAP_NONE)
-    error->all(FLERR, "Pair style concrete requires an atom map to find link partners: add "
-                      "'atom_modify map array' (or hash) before the box is created");
+    error->all(FLERR,
+               "Pair style concrete requires an atom map to find link partners: add "
+               "'atom_modify map array' (or hash) before the box is created");
 
   // largest radius now; links never reach beyond gamma * 2 * maxrad
   double onemax = 0.0;
@@ -294,8 +302,9 @@ void PairConcrete::init_style()
   MPI_Allreduce(&onemax, &maxrad, 1, MPI_DOUBLE, MPI_MAX, world);
 
   if (rotation && (!atom->omega_flag || !atom->torque_flag))
-    error->all(FLERR, "Pair style concrete: 'rotation yes' requires atom attributes omega and "
-                      "torque (atom_style sphere)");
+    error->all(FLERR,
+               "Pair style concrete: 'rotation yes' requires atom attributes omega and "
+               "torque (atom_style sphere)");
 
   // contacts: a full list of pairs within Ra + Rb + skin, so that every pair is seen by the
   // rank that owns its atom with the lower ID
@@ -381,8 +390,8 @@ void PairConcrete::create_links_if_requested()
   count_links_local(one);
   MPI_Allreduce(one, counts, NCOUNTS, MPI_DOUBLE, MPI_SUM, world);
   if (comm->me == 0)
-    utils::logmesg(lmp, "pair concrete: created {:.0f} links (gamma = {})\n",
-                   counts[LINKS_CREATED], gamma);
+    utils::logmesg(lmp, "pair concrete: created {:.0f} links (gamma = {})\n", counts[LINKS_CREATED],
+                   gamma);
 }
 
 /* ----------------------------------------------------------------------
@@ -398,8 +407,10 @@ void PairConcrete::count_links_local(double *one)
       const int state = block[k].state;
       if (state == FixConcreteLinks::CONTACT) continue;
       one[LINKS_CREATED] += 1.0;
-      if (state == FixConcreteLinks::BROKEN) one[LINKS_BROKEN] += 1.0;
-      else one[LINKS_INTACT] += 1.0;
+      if (state == FixConcreteLinks::BROKEN)
+        one[LINKS_BROKEN] += 1.0;
+      else
+        one[LINKS_INTACT] += 1.0;
       if (state == FixConcreteLinks::SOFTENING) one[LINKS_SOFTENING] += 1.0;
     }
   }
@@ -551,7 +562,8 @@ void PairConcrete::compute(int eflag, int vflag)
           Fs = {0.0, 0.0, 0.0};
         } else {
           state = st.softening ? FixConcreteLinks::SOFTENING : FixConcreteLinks::INTACT;
-          Fs = update_shear(Fs, n, dt_shear * vt, Ks, link_shear_cap(cf.c, S, N, tan_phi_i[it][jt]));
+          Fs =
+              update_shear(Fs, n, dt_shear * vt, Ks, link_shear_cap(cf.c, S, N, tan_phi_i[it][jt]));
           energy = 0.5 * N * u + (Ks > 0.0 ? 0.5 * dot(Fs, Fs) / Ks : 0.0);
         }
       }
@@ -685,8 +697,9 @@ void PairConcrete::estimate_critical_timestep()
 
   if (comm->me == 0 && dt_critical > 0.0) {
     const double dt = update->dt;
-    utils::logmesg(lmp, "pair concrete: critical time step estimate {:.6g}, time step {:.6g} = {:.3g} of it\n",
-                   dt_critical, dt, dt / dt_critical);
+    utils::logmesg(
+        lmp, "pair concrete: critical time step estimate {:.6g}, time step {:.6g} = {:.3g} of it\n",
+        dt_critical, dt, dt / dt_critical);
     if (dt > DT_FRACTION * dt_critical)
       error->warning(FLERR,
                      "Pair style concrete: time step {:.6g} exceeds {} of the critical time step "

@@ -70,23 +70,23 @@ class PairConcrete : public Pair {
   double rate_args[3];          // the rate law's parameters as given
   ConcreteDEM::RateLaw rate;    // the rate law in use
 
-  Coeffs **coeffs;              // per type pair
-  double **kn_scale;            // E (alpha + r) / (beta + chi r): Kn = kn_scale S / D0
-  double **ratio;               // Ks / Kn
+  Coeffs **coeffs;      // per type pair
+  double **kn_scale;    // E (alpha + r) / (beta + chi r): Kn = kn_scale S / D0
+  double **ratio;       // Ks / Kn
   double **tan_phi_i, **tan_phi_c;
 
-  int rotation;                 // 1: spin terms in the contact-point velocity, torques
-  double maxrad;                // largest radius of all atoms at init
-  double dt_critical;           // estimate of the critical time step, at the last setup
+  int rotation;          // 1: spin terms in the contact-point velocity, torques
+  double maxrad;         // largest radius of all atoms at init
+  double dt_critical;    // estimate of the critical time step, at the last setup
   class FixConcreteLinks *links;
   std::string links_id, dummy_id;
   class NeighList *list_create;    // occasional list for link creation
 
   // pairs (i, j) of the neighbor list, tag i < tag j, that are not linked: they may touch
   std::vector<int> candidates;
-  bigint candidates_built;         // neighbor build they come from (-1: stale)
-  int reverse_mode;                // what pack/unpack_reverse_comm carry
-  double *stiffness;               // per atom: sum of link stiffnesses, for dt_critical
+  bigint candidates_built;    // neighbor build they come from (-1: stale)
+  int reverse_mode;           // what pack/unpack_reverse_comm carry
+  double *stiffness;          // per atom: sum of link stiffnesses, for dt_critical
   int nmax_stiffness;
 
   void allocate();

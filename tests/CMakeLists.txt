@@ -52,3 +52,13 @@ foreach(test_file ${CDEM_PYTESTS})
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(${kind}.${name} PROPERTIES ENVIRONMENT "${CDEM_TEST_ENV}" TIMEOUT 900)
 endforeach()
+
+# the package's C++ follows LAMMPS's clang-format settings (.clang-format, copied from LAMMPS)
+find_program(CLANG_FORMAT NAMES clang-format clang-format-14)
+if(CLANG_FORMAT)
+  file(GLOB CDEM_CXX_FILES ${CDEM_SRC}/*.h ${CDEM_SRC}/*.cpp ${PROJECT_SOURCE_DIR}/plugin/*.cpp
+       ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+  add_test(NAME style.clang_format
+           COMMAND ${CLANG_FORMAT} --dry-run --Werror --style=file ${CDEM_CXX_FILES}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
