@@ -231,3 +231,25 @@ run 200
     np.testing.assert_allclose(f[0] + f[1], 0.0, atol=1e-12)
     moment = np.cross(x[0], f[0]) + np.cross(x[1], f[1]) + tq[0] + tq[1]
     np.testing.assert_allclose(moment, 0.0, atol=1e-12)
+
+
+def test_link_stiffnesses_are_the_closed_form_for_unequal_radii(tmp_path):
+    """Kn = E S (alpha + r) / (D0 (beta + chi r)), Ks = r Kn, S = pi min(Ra, Rb)^2, for a link
+    created at D0 = 1.3 (Ra + Rb): a small extension, then a small sideways slip."""
+    d0 = 1.3 * (RA + RB)
+    deck = HEAD + """
+fix mv two move linear 0.001 0 0
+run 20
+unfix mv
+fix mv two move linear 0 0.001 0
+run 20
+"""
+    run_deck(deck, tmp_path, variables={"d": d0, "extra": ""})
+    pull, slide = read_thermo(tmp_path / "log.lammps")
+    kn, ks = stiffness(d0)
+    u = pull["v_dx"] - d0
+    np.testing.assert_allclose(pull["v_f1x"], kn * u, rtol=1e-9, atol=1e-12)
+    assert u[-1] > 1e-9
+    _, _, N, Fs = normal_and_shear(slide)
+    slip = 0.001 * DT * np.arange(len(N))    # the setup row has no increment
+    np.testing.assert_allclose(np.linalg.norm(Fs, axis=1), ks * slip, rtol=1e-6, atol=1e-12)

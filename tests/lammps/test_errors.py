@@ -36,6 +36,8 @@ def test_good_deck_runs(tmp_path):
     (deck(style="concrete gamma 0.5"), "gamma = 0.5 must be >= 1"),
     (deck(style="concrete gamma 1.5 speed 3"), "unknown keyword 'speed'"),
     (deck(style="concrete gamma 1.5 rate fast"), "unknown rate law 'fast'"),
+    (deck(style="concrete gamma 1.5 rotation maybe"), "rotation 'maybe' must be 'no' or 'yes'"),
+    (deck(style="concrete gamma 1.5 links later"), "links 'later' must be 'setup' or 'off'"),
     (deck(coeff=GOOD_COEFF.replace("nu 0.2", "nu 0.4")), "nu = 0.4 must lie in"),
     (deck(coeff=GOOD_COEFF.replace("zeta 2", "zeta -1")), "zeta = -1 must be >= 0"),
     (deck(coeff=GOOD_COEFF.replace("phi_c 20", "phi_c 90")), "phi_c = 90 must lie in [0, 90)"),

@@ -121,3 +121,34 @@ def test_plugin_load_gives_the_same_forces(tmp_path):
     assert "Loading plugin: concrete-dem" in out or "Loading plugin" in out
     _, ref, _ = run_pair(tmp_path / "builtin", 2.0)
     np.testing.assert_array_equal(pull["v_fx1"], ref["v_fx1"])
+
+
+def test_unloading_in_softening_follows_the_secant_and_strength_is_not_recovered(tmp_path):
+    # pull into softening (u = 1.5 u_e), unload to 0.5 u_e, reload to 2 u_e
+    k = kn()
+    ts = T * math.pi * R**2
+    u_e = ts / k
+    zeta = 2.0
+    steps = lambda du: int(round(du / (V * DT)))
+    deck = DECK.replace("{plugin}", "").replace("run ${nout}\nunfix mv\nfix mv two move linear -${v} 0 0\nrun ${nback}\n",
+                        f"""run {steps(1.5 * u_e)}
+unfix mv
+fix mv two move linear -${{v}} 0 0
+run {steps(1.0 * u_e)}
+unfix mv
+fix mv two move linear ${{v}} 0 0
+run {steps(1.5 * u_e)}
+""")
+    run_deck(deck, tmp_path, variables={"d0": D0, "d": 2 * R, "zeta": zeta, "v": V, "nout": 0,
+                                        "nback": 0})
+    load, unload, reload = read_thermo(tmp_path / "log.lammps")
+    u_max = load["v_dx"][-1] - D0
+    n_max = law(u_max, ts, k, zeta)
+    secant = n_max / u_max
+    u = unload["v_dx"] - D0
+    np.testing.assert_allclose(unload["v_fx1"], secant * u, rtol=1e-9, atol=1e-9 * ts)
+    # reloading climbs the secant back to the envelope, then follows the softening line
+    u = reload["v_dx"] - D0
+    expected = np.where(u <= u_max, secant * u, [law(x, ts, k, zeta) for x in u])
+    np.testing.assert_allclose(reload["v_fx1"], expected, rtol=1e-9, atol=1e-9 * ts)
+    assert reload["v_fx1"].max() <= n_max * (1 + 1e-9) < ts
