@@ -125,20 +125,20 @@ inline double link_normal_force(double u, double Kn, double TS, double zeta, Lin
 // Rotates the stored shear force into the plane normal to n (unit), keeping its magnitude.
 inline Vec3 rotate_shear(const Vec3 &Fs, const Vec3 &n)
 {
-  const double mag = norm(Fs);
-  if (mag == 0.0) return Fs;
-  const Vec3 t = Fs - dot(Fs, n) * n;
-  const double tmag = norm(t);
-  if (tmag == 0.0) return {0.0, 0.0, 0.0};
-  return (mag / tmag) * t;
+  const double fn = dot(Fs, n);
+  if (fn == 0.0) return Fs;    // already tangent (also Fs = 0)
+  const Vec3 t = Fs - fn * n;
+  const double t2 = dot(t, t);
+  if (t2 == 0.0) return {0.0, 0.0, 0.0};
+  return std::sqrt(dot(Fs, Fs) / t2) * t;
 }
 
 // Scales Fs down to the cap Fs_max; a non-positive cap gives zero shear force.
 inline Vec3 cap_shear(const Vec3 &Fs, double Fs_max)
 {
   if (Fs_max <= 0.0) return {0.0, 0.0, 0.0};
-  const double mag = norm(Fs);
-  if (mag > Fs_max) return (Fs_max / mag) * Fs;
+  const double mag2 = dot(Fs, Fs);
+  if (mag2 > Fs_max * Fs_max) return (Fs_max / std::sqrt(mag2)) * Fs;
   return Fs;
 }
 

@@ -487,6 +487,17 @@ void PairConcrete::compute(int eflag, int vflag)
   const double dt_shear = advance ? update->dt : 0.0;
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
   const bool rate_on = rate.edot_s > 0.0;
+  // orthogonal periodic box without velocity remapping: the nearest image by arithmetic
+  // (the force on any image of the partner returns to its owner)
+  const bool fast_image = periodic && !domain->triclinic && !domain->deform_vremap;
+  double counts[NCOUNTS] = {0.0};
+  periodicity[0] = domain->xperiodic;
+  periodicity[1] = domain->yperiodic;
+  periodicity[2] = domain->zperiodic;
+  prd[0] = domain->xprd;
+  prd[1] = domain->yprd;
+  prd[2] = domain->zprd;
+  for (int k = 0; k < 3; k++) half_prd[k] = 0.5 * prd[k];
 
   // with newton off LAMMPS neither clears nor returns forces on ghost atoms
   if (!newton) {
@@ -519,10 +530,15 @@ void PairConcrete::compute(int eflag, int vflag)
                    "this rank: the communication cutoff is too short for the longest link; "
                    "increase it with 'comm_modify cutoff'",
                    l.partner, tag[i]);
-      if (periodic) j = domain->closest_image(i, j);
-
       // a = i (the lower ID), b = j
-      const Vec3 dx = Vec3{x[j][0], x[j][1], x[j][2]} - xi;
+      Vec3 dx;
+      if (fast_image) {
+        dx = Vec3{x[j][0], x[j][1], x[j][2]} - xi;
+        minimum_image_orthogonal(dx);
+      } else {
+        if (periodic) j = domain->closest_image(i, j);
+        dx = Vec3{x[j][0], x[j][1], x[j][2]} - xi;
+      }
       const Vec3 dv = Vec3{v[j][0], v[j][1], v[j][2]} - vi;
       const double D = norm(dx);
       const Vec3 n = (1.0 / D) * dx;
@@ -606,6 +622,12 @@ void PairConcrete::compute(int eflag, int vflag)
       if (evflag)
         ev_tally_xyz(i, j, nlocal, 1, energy, 0.0, -fb.x, -fb.y, -fb.z, -dx.x, -dx.y, -dx.z);
 
+      if (state != FixConcreteLinks::CONTACT) {
+        counts[LINKS_CREATED] += 1.0;
+        counts[state == FixConcreteLinks::BROKEN ? LINKS_BROKEN : LINKS_INTACT] += 1.0;
+        if (state == FixConcreteLinks::SOFTENING) counts[LINKS_SOFTENING] += 1.0;
+      }
+
       if (!advance) {
         kept++;
         continue;
@@ -629,7 +651,7 @@ void PairConcrete::compute(int eflag, int vflag)
   }
 
   // counts for "compute pair concrete" (summed over ranks by the compute)
-  count_links_local(pvector);
+  for (int m = 0; m < NCOUNTS; m++) pvector[m] = counts[m];
   pvector[CONTACTS] = contacts;
   if (update->setupflag) estimate_critical_timestep();
   pvector[DT_CRITICAL] = comm->me == 0 ? dt_critical : 0.0;

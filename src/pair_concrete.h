@@ -96,6 +96,18 @@ class PairConcrete : public Pair {
   void find_contact_candidates();
   void detect_contacts();
   void estimate_critical_timestep();
+  // dx to the nearest periodic image, orthogonal box
+  inline void minimum_image_orthogonal(ConcreteDEM::Vec3 &dx) const
+  {
+    double *d[3] = {&dx.x, &dx.y, &dx.z};
+    for (int k = 0; k < 3; k++) {
+      if (!periodicity[k]) continue;
+      while (*d[k] > half_prd[k]) *d[k] -= prd[k];
+      while (*d[k] < -half_prd[k]) *d[k] += prd[k];
+    }
+  }
+  int periodicity[3];
+  double prd[3], half_prd[3];
 };
 
 }    // namespace LAMMPS_NS

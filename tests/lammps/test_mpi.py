@@ -185,3 +185,73 @@ def test_links_created_on_the_configuration_reached_with_links_off(tmp_path, npr
     expected = len(pairs_within_range(x, atoms["radius"], gamma))
     assert created["c_links[1]"][0] == expected
     assert np.all(later["c_links[1]"] == expected)    # a later run creates none
+
+
+# create_atoms numbers atoms by processor grid: one data file for all runs
+PERIODIC_DATA = """
+units           si
+atom_style      sphere
+boundary        p p p
+lattice         fcc $(2.0e-3*0.995*sqrt(2.0))
+region          box block 0 4 0 4 0 4
+create_box      1 box
+create_atoms    1 box
+set             type 1 diameter 2.0e-3
+set             type 1 density 3378
+write_data      periodic.data nocoeff
+"""
+
+PERIODIC = """
+units           si
+atom_style      sphere
+atom_modify     map array
+boundary        p p p
+comm_modify     vel yes
+processors      ${grid}
+read_data       ${datafile}
+pair_style      concrete gamma 1.5
+pair_coeff      * * ${potfile}
+neighbor        0.1e-3 bin
+neigh_modify    every 1 delay 0 check yes
+compute         links all pair concrete
+thermo_style    custom step c_links[1] c_links[3] pe ke
+thermo_modify   format float %.17g
+thermo          100
+timestep        2.0e-8
+fix             nve all nve
+velocity        all create ${temp} 4711 loop geom
+dump            atoms all custom 600 atoms.dump id x y z
+dump_modify     atoms format float %.17g sort id
+run             600
+"""
+
+
+def test_periodic_block_links_across_boundaries_on_one_and_two_ranks(tmp_path):
+    # FCC with nearest neighbours at 0.995 d: the 12 nearest and 6 second neighbours are
+    # within gamma (Ra + Rb) = 1.5 d, the third shell (1.72 d) is not: 9 links per element,
+    # half of them through periodic boundaries for a 4-cell box
+    runs = {}
+    datafile = tmp_path / "periodic.data"
+    run_deck(PERIODIC_DATA, tmp_path)
+    for nprocs, grid in [(1, "1 1 1"), (2, "2 1 1"), (2, "1 1 2")]:
+        work = tmp_path / grid.replace(" ", "")
+        run_deck(PERIODIC, work, nprocs=nprocs,
+                 variables={"grid": grid, "potfile": POT, "temp": 1e18, "datafile": datafile})
+        (thermo,) = read_thermo(work / "log.lammps")
+        first, last = (sorted_by_id(f) for f in read_dump(work / "atoms.dump"))
+        runs[grid] = (thermo, first, last)
+    thermo, first, last = runs["1 1 1"]
+    natoms = len(first["id"])
+    assert natoms == 256
+    assert np.all(thermo["c_links[1]"] == 9 * natoms)
+    assert thermo["c_links[3]"][-1] > 20, "the thermal agitation must break some links"
+    for grid in ["2 1 1", "1 1 2"]:
+        other, _, other_last = runs[grid]
+        np.testing.assert_array_equal(other["c_links[1]"], thermo["c_links[1]"])
+        assert np.all(np.abs(other["c_links[3]"] - thermo["c_links[3]"]) <=
+                      0.01 * thermo["c_links[3]"] + 2)
+        # unwrapped coordinates are not dumped: compare modulo the box
+        L = 4 * 2.0e-3 * 0.995 * np.sqrt(2.0)
+        d = positions(other_last) - positions(last)
+        d -= L * np.round(d / L)
+        np.testing.assert_allclose(d, 0.0, atol=1e-12)
