@@ -4,7 +4,9 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_executable(test_concrete_law unit/test_concrete_law.cpp unit/test_concrete_params.cpp)
+# every tests/unit/*.cpp is part of the one unit-test executable
+file(GLOB CDEM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
+add_executable(test_concrete_law ${CDEM_UNIT_TESTS})
 target_include_directories(test_concrete_law PRIVATE ${CDEM_SRC})
 target_link_libraries(test_concrete_law PRIVATE GTest::gtest_main)
 gtest_discover_tests(test_concrete_law TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST)
