@@ -85,7 +85,7 @@ void FixConcreteLinks::compact()
   fresh.reserve(live);
   for (int i = 0; i < nlocal; i++) {
     const Link *block = links_of(i);
-    const bigint start = fresh.size();
+    const int start = fresh.size();
     fresh.insert(fresh.end(), block, block + npartner[i]);
     offset[i] = start;
     capacity[i] = npartner[i];
@@ -110,6 +110,8 @@ FixConcreteLinks::Link *FixConcreteLinks::reserve(int i, int n)
   if (n > capacity[i]) {
     const int newcap = std::max(n, std::max(4, 2 * capacity[i]));
     const bigint start = pool.size();
+    if (start + newcap > MAXSMALLINT)
+      error->one(FLERR, "Concrete link store: more than {} link slots on one rank", MAXSMALLINT);
     if (offset[i] + capacity[i] == start && capacity[i] > 0) {
       pool.resize(offset[i] + newcap);    // the block is last: extend it
     } else {
@@ -330,6 +332,5 @@ int FixConcreteLinks::maxsize_restart()
 
 double FixConcreteLinks::memory_usage()
 {
-  return (double) nmax * (2 * sizeof(int) + sizeof(bigint)) +
-      (double) pool.capacity() * sizeof(Link);
+  return (double) nmax * 3 * sizeof(int) + (double) pool.capacity() * sizeof(Link);
 }

@@ -87,8 +87,8 @@ class FixConcreteLinks : public Fix {
 
  private:
   int nmax;
-  int *capacity;     // slots reserved for each atom
-  bigint *offset;    // start of each atom's block in the pool
+  int *capacity;    // slots reserved for each atom
+  int *offset;      // start of each atom's block in the pool (slots)
   std::vector<Link> pool;
   int maxpartner;    // largest npartner seen, for the exchange buffer size
 

@@ -7,6 +7,7 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "concrete_cells.h"
 #include "concrete_params.h"
 #include "domain.h"
 #include "error.h"
@@ -14,8 +15,6 @@
 #include "force.h"
 #include "memory.h"
 #include "modify.h"
-#include "neigh_list.h"
-#include "neigh_request.h"
 #include "neighbor.h"
 #include "update.h"
 
@@ -46,8 +45,8 @@ static constexpr double DEG2RAD = PI / 180.0;
 PairConcrete::PairConcrete(LAMMPS *lmp) :
     Pair(lmp), gamma(1.0), links_setup(1), rate_kind(RATE_NONE), coeffs(nullptr), kn_scale(nullptr),
     ratio(nullptr), tan_phi_i(nullptr), tan_phi_c(nullptr), rotation(0), maxrad(0.0),
-    dt_critical(0.0), links(nullptr), list_create(nullptr), candidates_built(-1),
-    reverse_mode(REVERSE_FORCES), stiffness(nullptr), nmax_stiffness(0)
+    dt_critical(0.0), links(nullptr), candidates_built(-1), reverse_mode(REVERSE_FORCES),
+    stiffness(nullptr), nmax_stiffness(0)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -306,12 +305,8 @@ void PairConcrete::init_style()
                "Pair style concrete: 'rotation yes' requires atom attributes omega and "
                "torque (atom_style sphere)");
 
-  // contacts: a full list of pairs within Ra + Rb + skin, so that every pair is seen by the
-  // rank that owns its atom with the lower ID
-  neighbor->add_request(this, NeighConst::REQ_SIZE | NeighConst::REQ_FULL);
-  // occasional full list out to the interaction range, for link creation
-  auto req = neighbor->add_request(this, NeighConst::REQ_FULL | NeighConst::REQ_OCCASIONAL);
-  req->set_id(1);
+  // no neighbor list: links are stored, and pairs are searched with a cell list only at
+  // link creation and after each reneighboring (contact candidates)
   candidates_built = -1;
 
   if (!links) {
@@ -320,16 +315,6 @@ void PairConcrete::init_style()
     if (!links) error->all(FLERR, "Pair style concrete: could not create its link store");
   }
   links->pair = this;
-}
-
-/* ---------------------------------------------------------------------- */
-
-void PairConcrete::init_list(int id, NeighList *ptr)
-{
-  if (id == 1)
-    list_create = ptr;
-  else
-    list = ptr;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -359,27 +344,24 @@ void PairConcrete::create_links_if_requested()
 {
   if (!links_setup || links->links_created) return;
 
-  neighbor->build_one(list_create);
   links->clear();    // contacts of a compaction run become links or are dropped
 
   double **x = atom->x;
   double *radius = atom->radius;
   tagint *tag = atom->tag;
-  const int inum = list_create->inum;
-  int *ilist = list_create->ilist;
-  int *numneigh = list_create->numneigh;
-  int **firstneigh = list_create->firstneigh;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
 
-  // each link once, on the atom with the lower ID
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
-    for (int jj = 0; jj < numneigh[i]; jj++) {
-      const int j = firstneigh[i][jj] & NEIGHMASK;
-      if (tag[j] <= tag[i]) continue;
+  // each link once, on the atom with the lower ID; the partner is owned or a ghost atom
+  CellList cells;
+  cells.build(x, nall, gamma * 2.0 * maxrad);
+  for (int i = 0; i < nlocal; i++) {
+    cells.for_neighbors(x, i, [&](int j) {
+      if (tag[j] <= tag[i]) return;
       const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
       const double D = sqrt(dx * dx + dy * dy + dz * dz);
       if (D <= gamma * (radius[i] + radius[j])) links->add_link(i, tag[j], D);
-    }
+    });
   }
   // partners in ID order, one link per partner (the closest periodic image)
   for (int i = 0; i < atom->nlocal; i++) links->sort_links(i);
@@ -422,24 +404,29 @@ void PairConcrete::count_links_local(double *one)
 
 void PairConcrete::find_contact_candidates()
 {
+  double **x = atom->x;
+  double *radius = atom->radius;
   tagint *tag = atom->tag;
-  const int inum = list->inum;
-  int *ilist = list->ilist;
-  int *numneigh = list->numneigh;
-  int **firstneigh = list->firstneigh;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const double skin = neighbor->skin;
 
+  // pairs within Ra + Rb + skin: they may touch before the next reneighboring
+  CellList cells;
+  cells.build(x, nall, 2.0 * maxrad + skin);
   candidates.clear();
-  for (int ii = 0; ii < inum; ii++) {
-    const int i = ilist[ii];
+  for (int i = 0; i < nlocal; i++) {
     const Link *block = links->links_of(i);
-    for (int jj = 0; jj < numneigh[i]; jj++) {
-      const int j = firstneigh[i][jj] & NEIGHMASK;
-      if (tag[j] <= tag[i]) continue;
+    cells.for_neighbors(x, i, [&](int j) {
+      if (tag[j] <= tag[i]) return;
+      const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+      const double reach = radius[i] + radius[j] + skin;
+      if (dx * dx + dy * dy + dz * dz >= reach * reach) return;
       const int k = links->find(i, tag[j]);
-      if (k >= 0 && block[k].state != FixConcreteLinks::CONTACT) continue;
+      if (k >= 0 && block[k].state != FixConcreteLinks::CONTACT) return;
       candidates.push_back(i);
       candidates.push_back(j);
-    }
+    });
   }
   candidates_built = neighbor->lastcall;
 }
@@ -716,6 +703,8 @@ void PairConcrete::estimate_critical_timestep()
   double all;
   MPI_Allreduce(&one, &all, 1, MPI_DOUBLE, MPI_MIN, world);
   dt_critical = all < BIG ? all : 0.0;
+  memory->destroy(stiffness);    // needed once per setup only
+  nmax_stiffness = 0;
 
   if (comm->me == 0 && dt_critical > 0.0) {
     const double dt = update->dt;

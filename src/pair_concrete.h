@@ -32,7 +32,6 @@ class PairConcrete : public Pair {
   void coeff(int, char **) override;
   void init_style() override;
   double init_one(int, int) override;
-  void init_list(int, class NeighList *) override;
   void write_restart(FILE *) override;
   void read_restart(FILE *) override;
   void write_restart_settings(FILE *) override;
@@ -80,7 +79,6 @@ class PairConcrete : public Pair {
   double dt_critical;    // estimate of the critical time step, at the last setup
   class FixConcreteLinks *links;
   std::string links_id, dummy_id;
-  class NeighList *list_create;    // occasional list for link creation
 
   // pairs (i, j) of the neighbor list, tag i < tag j, that are not linked: they may touch
   std::vector<int> candidates;

@@ -1,0 +1,68 @@
+// The cell list of the occasional pair searches finds every pair a brute-force search finds.
+
+#include "concrete_cells.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <set>
+#include <utility>
+#include <vector>
+
+using ConcreteDEM::CellList;
+
+namespace {
+
+// a small deterministic generator (the test must not depend on the library's distributions)
+double uniform(uint64_t &state)
+{
+  state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+  return static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
+}
+
+std::set<std::pair<int, int>> brute_force(const std::vector<double *> &x, double cut)
+{
+  std::set<std::pair<int, int>> pairs;
+  const int n = x.size();
+  for (int i = 0; i < n; i++)
+    for (int j = i + 1; j < n; j++) {
+      double r2 = 0.0;
+      for (int d = 0; d < 3; d++) r2 += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
+      if (r2 < cut * cut) pairs.insert({i, j});
+    }
+  return pairs;
+}
+
+}    // namespace
+
+TEST(CellList, FindsTheBruteForcePairsOfDenseAndSparseSets)
+{
+  for (double spread : {1.0, 50.0}) {    // dense; sparse (the cells are enlarged)
+    uint64_t state = 4711;
+    const int n = 600;
+    std::vector<double> coords(3 * n);
+    std::vector<double *> x(n);
+    // every second point near the previous one, so the sparse set has close pairs too
+    for (int i = 0; i < n; i++) {
+      for (int d = 0; d < 3; d++)
+        coords[3 * i + d] = i % 2 ? coords[3 * (i - 1) + d] + 0.1 * uniform(state)
+                                  : spread * uniform(state);
+      x[i] = &coords[3 * i];
+    }
+    const double cut = 0.12;
+    const auto expected = brute_force(x, cut);
+    ASSERT_GT(expected.size(), spread == 1.0 ? 1000u : 100u);
+
+    CellList cells;
+    cells.build(x.data(), n, cut);
+    std::set<std::pair<int, int>> found;
+    for (int i = 0; i < n; i++)
+      cells.for_neighbors(x.data(), i, [&](int j) {
+        ASSERT_NE(i, j);
+        double r2 = 0.0;
+        for (int d = 0; d < 3; d++) r2 += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
+        if (r2 < cut * cut) found.insert({std::min(i, j), std::max(i, j)});
+      });
+    EXPECT_EQ(found, expected);
+  }
+}
