@@ -255,3 +255,57 @@ def test_periodic_block_links_across_boundaries_on_one_and_two_ranks(tmp_path):
         d = positions(other_last) - positions(last)
         d -= L * np.round(d / L)
         np.testing.assert_allclose(d, 0.0, atol=1e-12)
+
+
+CONTACT_ROWS = """
+units si
+atom_style sphere
+atom_modify map array
+boundary f f f
+comm_modify vel yes
+region box block 0 0.02 0 0.02 0 0.02
+create_box 1 box
+create_atoms 1 random 400 4711 box
+variable dia atom 1.5e-3+2.0e-3*random(0,1,4711)
+set type 1 diameter v_dia
+set type 1 density 2500
+pair_style concrete gamma 1.5 links off
+pair_coeff * * E 30e9 nu 0.2 alpha 3 beta 2 chi 1 T 2.8e6 c 10e6 phi_i 30 phi_c 20 zeta 2
+neighbor 0.3e-3 bin
+compute links all pair concrete
+compute ll all link/local patom1 patom2 state dist n contacts yes
+thermo_style custom step c_links[1] c_links[5]
+dump pos all custom 1 pos.dump id radius x y z
+dump_modify pos format float %.17g
+dump rows all local 1 rows.dump c_ll[*]
+dump_modify rows format float %.17g
+run 0
+"""
+
+
+@pytest.mark.parametrize("nprocs", [1, 2])
+def test_contacts_of_never_linked_elements_are_the_overlapping_pairs(tmp_path, nprocs):
+    run_deck(CONTACT_ROWS, tmp_path, nprocs=nprocs)
+    atoms = sorted_by_id(read_dump(tmp_path / "pos.dump")[0])
+    x = np.column_stack([atoms["x"], atoms["y"], atoms["z"]])
+    r = atoms["radius"]
+    overlapping = pairs_within_range(x, r, 1.0)    # D <= Ra + Rb
+    frame = read_dump(tmp_path / "rows.dump")[0]
+    rows = frame["columns"] if "columns" in frame else frame
+    cols = [rows[k] for k in sorted(rows) if k.startswith("c_ll")]
+    a, b, state, dist, n = (np.asarray(c) for c in cols)
+    found = sorted(zip(a.astype(int), b.astype(int)))
+    assert len(overlapping) > 20
+    assert found == sorted((int(atoms["id"][i]), int(atoms["id"][j])) for i, j in overlapping)
+    assert np.all(state == 3)
+    # n = Kn (D - (Ra + Rb)), Kn with D_ref = Ra + Rb, S = pi min(Ra, Rb)^2
+    index = {int(t): k for k, t in enumerate(atoms["id"])}
+    ia = np.array([index[int(t)] for t in a])
+    ib = np.array([index[int(t)] for t in b])
+    rsum = r[ia] + r[ib]
+    ratio = (1 - 3 * 0.2) / 1.2
+    kn = 30e9 * np.pi * np.minimum(r[ia], r[ib]) ** 2 * (3 + ratio) / (rsum * (2 + ratio))
+    np.testing.assert_allclose(dist, np.linalg.norm(x[ib] - x[ia], axis=1), rtol=1e-12)
+    np.testing.assert_allclose(n, kn * (dist - rsum), rtol=1e-9)
+    (thermo,) = read_thermo(tmp_path / "log.lammps")
+    assert thermo["c_links[1]"][0] == 0 and thermo["c_links[5]"][0] == len(overlapping)
