@@ -1,0 +1,53 @@
+"""The macro-micro relations (Eq. 3) and the calibration helpers, on synthetic data."""
+
+import numpy as np
+import pytest
+
+from concretedem.calibration import (bisect_monotonic, corrected_young_modulus,
+                                     elastic_test_coefficients, fit_macro_micro,
+                                     macro_from_micro, ratio_for_poisson)
+
+
+def test_elastic_test_coefficients_give_the_requested_scale_and_ratio():
+    for K, r in [(5e10, 0.2), (3e10, 0.5), (1e9, 1.0)]:
+        c = elastic_test_coefficients(K, r)
+        # what the pair style computes from them (doc/pair_concrete.md, Stiffness)
+        ratio = (1 - c["alpha"] * c["nu"]) / (1 + c["nu"])
+        scale = c["E"] * (c["alpha"] + ratio) / (c["beta"] + c["chi"] * ratio)
+        assert ratio == pytest.approx(r, rel=1e-14)
+        assert scale == pytest.approx(K, rel=1e-14)
+    with pytest.raises(ValueError, match="must lie in"):
+        elastic_test_coefficients(1e10, 1.5)
+
+
+def test_fit_recovers_the_coefficients_of_synthetic_tests():
+    alpha, beta, chi = 3.2, 1.7, 0.9
+    r = np.array([0.1, 0.3, 0.6, 0.9])
+    ek, nu = macro_from_micro(r, alpha, beta, chi)
+    a, b, c, rms = fit_macro_micro(r, ek, nu)
+    assert (a, b, c) == pytest.approx((alpha, beta, chi), rel=1e-12)
+    assert rms < 1e-12
+    # 1 % noise: coefficients within a few per cent, misfit of the order of the noise
+    noise = np.random.default_rng(1).normal(0.0, 0.01, size=(2, len(r)))
+    a, b, c, rms = fit_macro_micro(r, ek * (1 + noise[0]), nu * (1 + noise[1]))
+    assert a == pytest.approx(alpha, rel=0.05) and b == pytest.approx(beta, rel=0.05)
+    assert 0.001 < rms < 0.03
+
+
+def test_target_poisson_ratio_and_stiffness_correction():
+    alpha = 3.0
+    r = ratio_for_poisson(0.2, alpha)
+    assert (1 - r) / (alpha + r) == pytest.approx(0.2, rel=1e-14)
+    with pytest.raises(ValueError, match="out of reach"):
+        ratio_for_poisson(0.4, alpha)
+    assert corrected_young_modulus(30e9, 30e9, 27e9) == pytest.approx(30e9 * 30 / 27)
+
+
+def test_bisection_finds_the_target_and_reports_an_unreachable_one():
+    calls = []
+    x, fx = bisect_monotonic(lambda t: 2.0 * t, 5.0, 0.1, 100.0, rel_tol=1e-4,
+                             progress=lambda a, b: calls.append((a, b)))
+    assert fx == pytest.approx(5.0, rel=1e-4) and x == pytest.approx(2.5, rel=1e-4)
+    assert len(calls) > 3
+    with pytest.raises(ValueError, match=r"outside \[0.2, 200\]"):
+        bisect_monotonic(lambda t: 2.0 * t, 500.0, 0.1, 100.0)
