@@ -8,6 +8,8 @@
 #include "compute_damage_atom.h"
 #include "compute_link_local.h"
 #include "fix_concrete_links.h"
+#include "fix_damping_local.h"
+#include "fix_platen.h"
 #include "pair_concrete.h"
 #include "version.h"
 
@@ -21,6 +23,16 @@ static Pair *concrete_creator(LAMMPS *lmp)
 static Fix *concrete_links_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new FixConcreteLinks(lmp, argc, argv);
+}
+
+static Fix *platen_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixPlaten(lmp, argc, argv);
+}
+
+static Fix *damping_local_creator(LAMMPS *lmp, int argc, char **argv)
+{
+  return new FixDampingLocal(lmp, argc, argv);
 }
 
 static Compute *damage_atom_creator(LAMMPS *lmp, int argc, char **argv)
@@ -64,5 +76,17 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "link/local";
   plugin.info = "concrete-dem: per-link data of pair style concrete for dump local";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &link_local_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "platen";
+  plugin.info = "concrete-dem: a rigid platen driven by a velocity table or variable";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &platen_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "fix";
+  plugin.name = "damping/local";
+  plugin.info = "concrete-dem: Cundall's non-viscous local damping";
+  plugin.creator.v2 = (lammpsplugin_factory2 *) &damping_local_creator;
   (*register_plugin)(&plugin, lmp);
 }

@@ -25,6 +25,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -115,12 +116,18 @@ class VelocityTable {
   Outside outside_;
   std::string source_;
 
+  // the shortest decimal form that reads back as x
   static std::string format(double x)
   {
-    std::ostringstream s;
-    s.precision(17);
-    s << x;
-    return s.str();
+    std::string text;
+    for (int digits = 15; digits <= 17; digits++) {
+      std::ostringstream s;
+      s.precision(digits);
+      s << x;
+      text = s.str();
+      if (std::strtod(text.c_str(), nullptr) == x) break;
+    }
+    return text;
   }
 
   // Times within round-off of the table's ends count as inside (the platen's clock is a

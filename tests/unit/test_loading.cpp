@@ -117,6 +117,8 @@ TEST(VelocityTableFile, ErrorsNameFileAndLine)
   const auto decreasing = error_of("0 1\n# c\n2 1\n1 1\n");
   EXPECT_TRUE(contains(decreasing, "bad.table:4: time 1 does not increase")) << decreasing;
   EXPECT_TRUE(contains(error_of("0 1\n0 2\n"), "bad.table:2: time 0 does not increase"));
+  EXPECT_TRUE(contains(error_of("0 1\n0.3 1\n0.1 1\n"),
+                       "bad.table:3: time 0.1 does not increase (previous row: 0.3)"));
   const auto word = error_of("0 1\n1 fast\n");
   EXPECT_TRUE(contains(word, "bad.table:2")) << word;
   EXPECT_TRUE(contains(word, "'fast' is not a number")) << word;

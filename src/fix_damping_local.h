@@ -1,0 +1,34 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   concrete-dem: fix damping/local, Cundall's non-viscous local damping for quasi-static runs
+   (SPEC Section 6): f_i <- f_i - lambda |f_i| sign(v_i) per component (src/loading.h).
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(damping/local,FixDampingLocal);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_DAMPING_LOCAL_H
+#define LMP_FIX_DAMPING_LOCAL_H
+
+#include "fix.h"
+
+namespace LAMMPS_NS {
+
+class FixDampingLocal : public Fix {
+ public:
+  FixDampingLocal(class LAMMPS *, int, char **);
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+
+ private:
+  double lambda;    // damping coefficient, 0 <= lambda < 1
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif

@@ -1,0 +1,378 @@
+/* ----------------------------------------------------------------------
+   concrete-dem: fix platen (doc/fix_platen.md)
+------------------------------------------------------------------------- */
+
+#include "fix_platen.h"
+
+#include "atom.h"
+#include "comm.h"
+#include "error.h"
+#include "group.h"
+#include "input.h"
+#include "loading.h"
+#include "modify.h"
+#include "update.h"
+#include "variable.h"
+
+#include <cstring>
+#include <vector>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+using ConcreteDEM::Outside;
+using ConcreteDEM::ParameterError;
+using ConcreteDEM::VelocityTable;
+
+static constexpr double RESTART_FORMAT = 1.0;
+
+/* ---------------------------------------------------------------------- */
+
+FixPlaten::FixPlaten(LAMMPS *lmp, int narg, char **arg) :
+    Fix(lmp, narg, arg), axis(-1), ivar(-1), shift(0.0), time_origin(0.0), time_now(0.0),
+    velocity_now(0.0), displacement(0.0), force_local(0.0), force_all(0.0), force_reduced(false)
+{
+  std::string file;
+  int column = 1;
+  double scale = 1.0;
+  Outside outside = Outside::hold;
+  std::vector<std::string> table_options;    // given table-only keywords, for messages
+
+  int iarg = 3;
+  while (iarg < narg) {
+    const std::string key = arg[iarg];
+    if (iarg + 1 >= narg) utils::missing_cmd_args(FLERR, "fix platen " + key, error);
+    const std::string value = arg[iarg + 1];
+    if (key == "axis") {
+      if (value == "x")
+        axis = 0;
+      else if (value == "y")
+        axis = 1;
+      else if (value == "z")
+        axis = 2;
+      else
+        error->all(FLERR, "Fix platen: axis '{}' must be x, y or z", value);
+      iarg += 2;
+    } else if (key == "velocity") {
+      if (!file.empty() || !varname.empty())
+        error->all(FLERR, "Fix platen: keyword 'velocity' given twice");
+      if (value == "table") {
+        if (iarg + 2 >= narg) utils::missing_cmd_args(FLERR, "fix platen velocity table", error);
+        file = arg[iarg + 2];
+        iarg += 3;
+      } else if (utils::strmatch(value, "^v_.")) {
+        varname = value.substr(2);
+        iarg += 2;
+      } else {
+        error->all(FLERR, "Fix platen: velocity '{}' must be 'table FILE' or 'v_name'", value);
+      }
+    } else if (key == "column") {
+      column = utils::inumeric(FLERR, value, false, lmp);
+      if (column < 1) error->all(FLERR, "Fix platen: column {} must be >= 1", column);
+      table_options.push_back(key);
+      iarg += 2;
+    } else if (key == "scale") {
+      scale = utils::numeric(FLERR, value, false, lmp);
+      table_options.push_back(key);
+      iarg += 2;
+    } else if (key == "shift") {
+      shift = utils::numeric(FLERR, value, false, lmp);
+      table_options.push_back(key);
+      iarg += 2;
+    } else if (key == "outside") {
+      try {
+        outside = ConcreteDEM::parse_outside(value, "Fix platen");
+      } catch (ParameterError &e) {
+        error->all(FLERR, "{}", e.what());
+      }
+      table_options.push_back(key);
+      iarg += 2;
+    } else {
+      error->all(FLERR, "Fix platen: unknown keyword '{}'", key);
+    }
+  }
+  if (axis < 0) error->all(FLERR, "Fix platen: missing keyword 'axis x|y|z'");
+  if (file.empty() && varname.empty())
+    error->all(FLERR, "Fix platen: missing keyword 'velocity table FILE' or 'velocity v_name'");
+  if (!varname.empty() && !table_options.empty())
+    error->all(FLERR, "Fix platen: keyword '{}' applies to 'velocity table' only",
+               table_options.front());
+
+  // the table is read by rank 0; its rows, or the reader's message, go to every rank
+  if (!file.empty()) {
+    std::vector<double> t, v;
+    std::string message;
+    if (comm->me == 0) {
+      try {
+        const auto rows = ConcreteDEM::read_velocity_table(file, column, scale, outside);
+        t = rows.times();
+        v = rows.velocities();
+      } catch (ParameterError &e) {
+        message = e.what();
+      }
+    }
+    int length = static_cast<int>(message.size());
+    MPI_Bcast(&length, 1, MPI_INT, 0, world);
+    if (length > 0) {
+      message.resize(length);
+      MPI_Bcast(&message[0], length, MPI_CHAR, 0, world);
+      error->all(FLERR, "Fix platen: {}", message);
+    }
+    int rows = static_cast<int>(t.size());
+    MPI_Bcast(&rows, 1, MPI_INT, 0, world);
+    t.resize(rows);
+    v.resize(rows);
+    MPI_Bcast(t.data(), rows, MPI_DOUBLE, 0, world);
+    MPI_Bcast(v.data(), rows, MPI_DOUBLE, 0, world);
+    table = std::make_unique<VelocityTable>(t, v, outside, file);
+    if (comm->me == 0)
+      utils::logmesg(lmp, "Fix platen {}: velocity table {} column {}, {} rows, t = {} to {}\n", id,
+                     file, column, rows, t.front(), t.back());
+  }
+
+  time_origin = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  time_now = shift;
+
+  vector_flag = 1;
+  size_vector = 4;
+  global_freq = 1;
+  extvector = -1;
+  extlist = new int[4]{1, 0, 0, 0};    // the force is extensive
+  time_integrate = 1;
+  time_depend = 1;
+  restart_global = 1;
+}
+
+/* ---------------------------------------------------------------------- */
+
+FixPlaten::~FixPlaten()
+{
+  delete[] extlist;
+}
+
+/* ---------------------------------------------------------------------- */
+
+int FixPlaten::setmask()
+{
+  return INITIAL_INTEGRATE | POST_FORCE | MIN_POST_FORCE;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixPlaten::init()
+{
+  if (utils::strmatch(update->integrate_style, "^respa"))
+    error->all(FLERR, "Fix platen does not support run_style respa");
+  if (!varname.empty()) {
+    ivar = input->variable->find(varname.c_str());
+    if (ivar < 0)
+      error->all(FLERR, "Fix platen: variable '{}' of 'velocity v_{}' does not exist", varname,
+                 varname);
+    if (!input->variable->equalstyle(ivar))
+      error->all(FLERR, "Fix platen: variable '{}' of 'velocity v_{}' must be equal-style", varname,
+                 varname);
+  }
+  check_other_fixes();
+}
+
+/* ----------------------------------------------------------------------
+   the platen moves its elements itself: a second integrator on them would move them twice.
+   Fixes before this one in post_force change the forces the platen sums: a warning.
+------------------------------------------------------------------------- */
+
+void FixPlaten::check_other_fixes()
+{
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  bool before = true;
+  for (auto *other : modify->get_fix_list()) {
+    if (other == this) {
+      before = false;
+      continue;
+    }
+    const bool integrates = other->time_integrate;
+    const bool forces_first = before && (modify->get_fix_mask(other) & POST_FORCE);
+    if (!integrates && !forces_first) continue;
+    bigint shared_local = 0, shared = 0;
+    for (int i = 0; i < nlocal; i++)
+      if ((mask[i] & groupbit) && (mask[i] & other->groupbit)) shared_local++;
+    MPI_Allreduce(&shared_local, &shared, 1, MPI_LMP_BIGINT, MPI_SUM, world);
+    if (shared == 0) continue;
+    if (integrates)
+      error->all(FLERR,
+                 "Fix platen {}: {} of its elements are also integrated by fix {} ({}); the "
+                 "platen moves its elements itself: apply the integrator to the other elements "
+                 "only (e.g. group inner subtract all {})",
+                 id, shared, other->id, other->style, group->names[igroup]);
+    else if (comm->me == 0)
+      error->warning(FLERR,
+                     "Fix platen {}: fix {} ({}) is defined before it and changes the forces on "
+                     "{} of its elements: the platen force includes that change. Define it after "
+                     "fix platen, or on the other elements, to report interaction forces only",
+                     id, other->id, other->style, shared);
+  }
+}
+
+/* ----------------------------------------------------------------------
+   the platen's time t: simulation time since the fix was defined, plus shift. From
+   update->atime, so that it stays right when the time step changes between runs.
+------------------------------------------------------------------------- */
+
+double FixPlaten::platen_time() const
+{
+  const double now = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+  return now - time_origin + shift;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixPlaten::velocity_at(double t)
+{
+  if (table) {
+    try {
+      return table->velocity(t);
+    } catch (ParameterError &e) {
+      error->all(FLERR, "Fix platen {}: {}", id, e.what());
+    }
+  }
+  modify->clearstep_compute();
+  const double v = input->variable->compute_equal(ivar);
+  modify->addstep_compute(update->ntimestep + 1);
+  return v;
+}
+
+/* ----------------------------------------------------------------------
+   axial velocity velocity_now, lateral velocity zero, no spin: a translating rigid body
+------------------------------------------------------------------------- */
+
+void FixPlaten::set_velocities()
+{
+  double **v = atom->v;
+  double **omega = atom->omega_flag ? atom->omega : nullptr;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++) {
+    if (!(mask[i] & groupbit)) continue;
+    v[i][0] = v[i][1] = v[i][2] = 0.0;
+    v[i][axis] = velocity_now;
+    if (omega) omega[i][0] = omega[i][1] = omega[i][2] = 0.0;
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixPlaten::setup(int vflag)
+{
+  time_now = platen_time();
+  velocity_now = velocity_at(time_now);
+  set_velocities();
+  post_force(vflag);
+}
+
+/* ----------------------------------------------------------------------
+   called after update->ntimestep was advanced: move from time_now to the new step's time.
+   Table: the exact integral of the interpolated velocity. Variable: trapezoid of its values at
+   the two steps (exact for a variable linear in time between steps).
+------------------------------------------------------------------------- */
+
+void FixPlaten::initial_integrate(int /*vflag*/)
+{
+  const double t = platen_time();
+  const double v = velocity_at(t);
+  double step = 0.0;
+  if (table) {
+    try {
+      step = table->displacement(time_now, t);
+    } catch (ParameterError &e) {
+      error->all(FLERR, "Fix platen {}: {}", id, e.what());
+    }
+  } else {
+    step = 0.5 * (velocity_now + v) * (t - time_now);
+  }
+  time_now = t;
+  velocity_now = v;
+  displacement += step;
+
+  double **x = atom->x;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) x[i][axis] += step;
+  set_velocities();
+}
+
+/* ----------------------------------------------------------------------
+   the force of the specimen on the platen along +axis (loading.h): the sum of the forces on
+   the platen's elements, complete after reverse communication. The forces are not changed.
+------------------------------------------------------------------------- */
+
+void FixPlaten::post_force(int /*vflag*/)
+{
+  double **f = atom->f;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  force_local = 0.0;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) force_local += f[i][axis];
+  force_reduced = false;
+}
+
+/* ----------------------------------------------------------------------
+   energy minimization: the platen stands still. Its force is measured, then the forces on its
+   elements are zeroed so that the minimizer does not move them (as fix setforce 0 0 0 does).
+------------------------------------------------------------------------- */
+
+void FixPlaten::min_setup(int vflag)
+{
+  min_post_force(vflag);
+}
+
+void FixPlaten::min_post_force(int vflag)
+{
+  post_force(vflag);
+  double **f = atom->f;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  for (int i = 0; i < nlocal; i++)
+    if (mask[i] & groupbit) f[i][0] = f[i][1] = f[i][2] = 0.0;
+}
+
+/* ---------------------------------------------------------------------- */
+
+double FixPlaten::compute_vector(int n)
+{
+  if (n == 0) {
+    if (!force_reduced) {
+      MPI_Allreduce(&force_local, &force_all, 1, MPI_DOUBLE, MPI_SUM, world);
+      force_reduced = true;
+    }
+    return force_all;
+  }
+  if (n == 1) return velocity_now;
+  if (n == 2) return displacement;
+  return time_now;
+}
+
+/* ----------------------------------------------------------------------
+   global state: the time origin and the displacement reached
+------------------------------------------------------------------------- */
+
+void FixPlaten::write_restart(FILE *fp)
+{
+  if (comm->me == 0) {
+    const double list[3] = {RESTART_FORMAT, time_origin, displacement};
+    const int size = sizeof(list);
+    fwrite(&size, sizeof(int), 1, fp);
+    fwrite(list, sizeof(double), 3, fp);
+  }
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixPlaten::restart(char *buf)
+{
+  const auto *list = reinterpret_cast<const double *>(buf);
+  if (list[0] != RESTART_FORMAT)
+    error->all(FLERR, "Fix platen {}: restart data of an unknown format ({})", id, list[0]);
+  time_origin = list[1];
+  displacement = list[2];
+}

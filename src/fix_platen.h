@@ -1,0 +1,67 @@
+/* -*- c++ -*- ----------------------------------------------------------
+   concrete-dem: fix platen, a layer of elements at a specimen face driven as one rigid body
+   along an axis with a prescribed velocity (SPEC Section 6), from a table (src/loading.h) or
+   an equal-style variable; lateral velocity zero. Its global vector: the axial force the
+   specimen exerts on the platen (sign convention in src/loading.h), the velocity, the
+   displacement and the platen's time.
+------------------------------------------------------------------------- */
+
+#ifdef FIX_CLASS
+// clang-format off
+FixStyle(platen,FixPlaten);
+// clang-format on
+#else
+
+#ifndef LMP_FIX_PLATEN_H
+#define LMP_FIX_PLATEN_H
+
+#include "fix.h"
+
+#include <memory>
+#include <string>
+
+namespace ConcreteDEM {
+class VelocityTable;
+}
+
+namespace LAMMPS_NS {
+
+class FixPlaten : public Fix {
+ public:
+  FixPlaten(class LAMMPS *, int, char **);
+  ~FixPlaten() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void initial_integrate(int) override;
+  void post_force(int) override;
+  void min_setup(int) override;
+  void min_post_force(int) override;
+  double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+
+ private:
+  int axis;                                             // 0, 1, 2 for x, y, z
+  std::unique_ptr<ConcreteDEM::VelocityTable> table;    // velocity table FILE
+  std::string varname;                                  // or velocity v_name
+  int ivar;
+  double shift;          // table time at the fix's time origin
+  double time_origin;    // simulation time when the fix was defined
+  double time_now;       // the platen's time t of the last step (or setup)
+  double velocity_now;
+  double displacement;    // along +axis since the time origin
+  double force_local;     // this rank's part of the axial force
+  double force_all;
+  bool force_reduced;
+
+  double platen_time() const;
+  double velocity_at(double t);
+  void set_velocities();
+  void check_other_fixes();
+};
+
+}    // namespace LAMMPS_NS
+
+#endif
+#endif
