@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from concretedem.lammpsio import read_dump, read_thermo, sorted_by_id
-from lmprun import LammpsError, run_deck
+from lmprun import PLUGIN, LammpsError, run_deck
 
 ROOT = Path(__file__).resolve().parents[2]
 POT = ROOT / "potentials" / "illustrative.concrete"
@@ -249,6 +249,21 @@ def test_force_of_a_link_on_two_platens_is_kn_u_with_the_documented_sign(tmp_pat
     np.testing.assert_array_equal(run["f_pb[3]"], 0.0)
 
 
+def test_plugin_styles_give_the_same_platen_force(tmp_path):
+    table = write_table(tmp_path / "v.table", [(0.0, 0.01), (2e-5, -0.01)])
+    variables = {"d0": RA + RB, "table": table}
+    out = run_deck(f"plugin load {PLUGIN}\n" + TWO + "fix damp b damping/local 0.1\nrun 1\n",
+                   tmp_path / "plugin", variables=variables)
+    assert "Loading plugin" in out
+    run_deck(TWO + "fix damp b damping/local 0.1\nrun 1\n", tmp_path / "builtin",
+             variables=variables)
+    plugin = read_thermo(tmp_path / "plugin" / "log.lammps")
+    builtin = read_thermo(tmp_path / "builtin" / "log.lammps")
+    for a, b in zip(plugin, builtin):
+        np.testing.assert_array_equal(a["f_pa[1]"], b["f_pa[1]"])
+        np.testing.assert_array_equal(a["v_fx2"], b["v_fx2"])
+
+
 MINIMIZE = """
 units si
 atom_style sphere
@@ -430,6 +445,19 @@ def test_block_restart_continues_time_origin_displacement_and_force(tmp_path, se
         for k in (1, 2, 3):
             column = f"f_{name}[{k}]"
             np.testing.assert_allclose(run[column][-1], ref[column][-1], rtol=1e-10)
+
+
+def test_compression_example_runs_with_opposite_forces_on_the_two_platens(tmp_path):
+    example = ROOT / "examples" / "compression"
+    (tmp_path / "ramp.table").write_text((example / "ramp.table").read_text())
+    run_deck((example / "in.compression").read_text(), tmp_path,
+             variables={"nsteps": 2000, "potfile": POT})
+    (run,) = read_thermo(tmp_path / "log.lammps")
+    top, bot = run["f_top[1]"][1:], run["f_bot[1]"][1:]
+    assert np.all(np.diff(run["v_stress"]) > 0) and top[-1] > 1000.0
+    # the block and its loading are symmetric about its mid-plane: opposite platen forces
+    np.testing.assert_allclose(-bot, top, rtol=1e-6)
+    assert (tmp_path / "stress_strain.txt").exists()
 
 
 # ---------------------------------------------------------------------------------------------
