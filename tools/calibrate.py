@@ -1,0 +1,222 @@
+#!/usr/bin/env python3
+"""Calibrates the local parameters of pair_style concrete on a specimen (SPEC Section 7, the
+paper's Section 2.4) and writes a parameter file for potentials/.
+
+    calibrate.py --data specimen.data --length 0.036 --radius 0.018 \\
+        --E 30e9 --nu 0.2 --ft 5e6 --fc 60e6 --name compression-60 \\
+        --recipe "create_packing 1 cyl dmin 0.9e-3 dmax 4.7e-3 ... seed 1" \\
+        --out potentials/compression-60.concrete
+
+Procedure (each step is a quasi-static uniaxial test of examples/calibration/in.uniaxial run
+through build/lmp; progress is printed as it goes):
+  1. elastic compression tests at three ratios r = Ks/Kn with unbreakable links: E/K and nu
+     of the assembly at each r give alpha, beta, chi of Eq. 3 (least squares);
+  2. r for the target nu from the fitted alpha; an elastic test with the target E gives the
+     measured E, and the E given to the pair style is scaled so that the measured E matches;
+  3. T from tension tests (ft is proportional to T for the other parameters fixed: secant
+     iterations on ft(T)), then c from compression tests (secant iterations on fc(c));
+     phi_i, phi_c and zeta are kept at the values given (defaults 30, 20, 3 degrees/-);
+  4. a final tension and compression test with the values found; the file's header records
+     the targets, the recipe of the assembly and what the final tests measured.
+"""
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from concretedem.calibration import (corrected_young_modulus, elastic_test_coefficients,  # noqa: E402
+                                     fit_macro_micro, ratio_for_poisson)
+from concretedem.uniaxial import Specimen, elastic_moduli, run_uniaxial  # noqa: E402
+
+UNBREAKABLE = 1e15    # T and c of the elastic tests (Pa)
+
+
+class Progress:
+    def __init__(self):
+        self.start = time.time()
+        self.count = 0
+
+    def __call__(self, message):
+        print(f"[{time.time() - self.start:7.1f} s] {message}", flush=True)
+
+    def test(self, what, result):
+        self.count += 1
+        self(f"test {self.count}: {what}: {result}")
+
+
+def secant_search(measure, target, x0, rel_tol, max_iter, progress, name):
+    """x with measure(x) = target for measure roughly proportional to x (strengths against
+    T or c): x1 = x0 target/f(x0), then secant steps. Returns (x, f(x), history)."""
+    history = []
+    x, f = x0, measure(x0)
+    history.append((x, f))
+    progress(f"  {name} = {x:.4g} -> {f:.4g} (target {target:.4g})")
+    x_next = x * target / f if f > 0 else 2 * x
+    for _ in range(max_iter):
+        if abs(f - target) <= rel_tol * target:
+            break
+        x_prev, f_prev = x, f
+        x = max(x_next, 1e-3 * x_prev)
+        f = measure(x)
+        history.append((x, f))
+        progress(f"  {name} = {x:.4g} -> {f:.4g} (target {target:.4g})")
+        if f == f_prev:
+            x_next = x * target / f
+        else:
+            x_next = x + (target - f) * (x - x_prev) / (f - f_prev)
+            if x_next <= 0:
+                x_next = x * target / f
+    best = min(history, key=lambda h: abs(h[1] - target))
+    return best[0], best[1], history
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--data", required=True, help="specimen data file (atom_style sphere)")
+    p.add_argument("--length", type=float, required=True, help="specimen height along z (m)")
+    p.add_argument("--radius", type=float, default=0.0,
+                   help="cylinder radius about z (m); 0 for a block, then give --area")
+    p.add_argument("--area", type=float, default=0.0, help="cross-section (m^2) of a block")
+    for name, unit in [("E", "Pa"), ("nu", "-"), ("ft", "Pa"), ("fc", "Pa")]:
+        p.add_argument(f"--{name}", type=float, required=True, help=f"target {name} ({unit})")
+    p.add_argument("--rho", type=float, default=0.0, help="concrete density, for the header")
+    p.add_argument("--gamma", type=float, default=1.5, help="interaction range (1.5)")
+    p.add_argument("--phi-i", type=float, default=30.0)
+    p.add_argument("--phi-c", type=float, default=20.0)
+    p.add_argument("--zeta", type=float, default=3.0)
+    p.add_argument("--ratios", default="0.2,0.5,0.8", help="Ks/Kn of the elastic tests")
+    p.add_argument("--strain-rate", type=float, default=1.0, help="loading rate (1/s)")
+    p.add_argument("--damping", type=float, default=0.7, help="local damping (0.7)")
+    p.add_argument("--tol", type=float, default=0.03, help="relative tolerance on ft, fc")
+    p.add_argument("--iterations", type=int, default=5, help="secant steps per strength")
+    p.add_argument("--nprocs", type=int, default=1, help="MPI ranks per test")
+    p.add_argument("--name", required=True, help="name of the concrete, for the header")
+    p.add_argument("--recipe", default="", help="how the assembly was made (packing command)")
+    p.add_argument("--workdir", default="calibration-work")
+    p.add_argument("--out", required=True, help="parameter file to write")
+    a = p.parse_args(argv)
+
+    import math
+    area = math.pi * a.radius**2 if a.radius > 0 else a.area
+    if area <= 0:
+        p.error("give --radius for a cylinder or --area for a block")
+    spec = Specimen(Path(a.data), a.length, area, a.radius, a.recipe)
+    work = Path(a.workdir)
+    say = Progress()
+    common = dict(gamma=a.gamma, strain_rate=a.strain_rate, damping=a.damping, nprocs=a.nprocs)
+    fixed = {"phi_i": a.phi_i, "phi_c": a.phi_c, "zeta": a.zeta}
+
+    # 1. macro-micro coefficients
+    K = 1e10
+    ratios = [float(r) for r in a.ratios.split(",")]
+    ek, nus = [], []
+    say(f"step 1: elastic tests at Ks/Kn = {ratios}")
+    for r in ratios:
+        coeffs = dict(elastic_test_coefficients(K, r), T=UNBREAKABLE, c=UNBREAKABLE, **fixed)
+        curve = run_uniaxial(spec, coeffs, work / f"elastic-r{r}", max_strain=1e-4, **common)
+        E, nu = elastic_moduli(curve)
+        ek.append(E / K)
+        nus.append(nu)
+        say.test(f"elastic r = {r}", f"E/K = {E / K:.4f}, nu = {nu:.4f}")
+    alpha, beta, chi, rms = fit_macro_micro(ratios, ek, nus)
+    say(f"  alpha = {alpha:.4f}, beta = {beta:.4f}, chi = {chi:.4f} (misfit {rms:.2%})")
+
+    # 2. Poisson ratio and stiffness scale
+    nu_target = a.nu
+    if nu_target >= 1.0 / alpha:
+        nu_target = 0.98 / alpha
+        say(f"  nu = {a.nu} is out of reach (nu < 1/alpha = {1 / alpha:.4f}): using {nu_target:.4f}")
+    r_target = ratio_for_poisson(nu_target, alpha)
+    base = {"nu": nu_target, "alpha": alpha, "beta": beta, "chi": chi, **fixed}
+    E_in = a.E
+    for k in range(5):
+        coeffs = dict(base, E=E_in, T=UNBREAKABLE, c=UNBREAKABLE)
+        curve = run_uniaxial(spec, coeffs, work / f"elastic-check{k}", max_strain=1e-4, **common)
+        E_meas, nu_meas = elastic_moduli(curve)
+        say.test(f"elastic check, E given {E_in:.4g}", f"E = {E_meas:.4g}, nu = {nu_meas:.4f}")
+        if abs(E_meas - a.E) <= 0.01 * a.E:
+            break
+        E_in = corrected_young_modulus(E_in, a.E, E_meas)
+    else:
+        say(f"  the stiffness correction did not converge to 1 % in 5 tests (last E = "
+            f"{E_meas:.4g}); the loading may be too fast for a quasi-static measurement")
+    base["E"] = E_in
+    say(f"step 2: r = Ks/Kn = {r_target:.4f}, E given to the pair style {E_in:.4g}")
+
+    # 3. strengths: T for ft (with a generous c), then c for fc
+    def tension(T, c):
+        strain = 6.0 * a.ft / a.E
+        curve = run_uniaxial(spec, dict(base, T=T, c=c), work / f"tension-T{T:.4g}-c{c:.4g}",
+                             mode="tension", max_strain=strain, **common)
+        peak, _ = curve.peak()
+        say.test(f"tension T = {T:.4g}, c = {c:.4g}", f"ft = {peak:.4g}")
+        return peak
+
+    def compression(T, c):
+        strain = 4.0 * a.fc / a.E
+        curve = run_uniaxial(spec, dict(base, T=T, c=c), work / f"compression-T{T:.4g}-c{c:.4g}",
+                             mode="compression", max_strain=strain, **common)
+        peak, _ = curve.peak()
+        say.test(f"compression T = {T:.4g}, c = {c:.4g}", f"fc = {peak:.4g}")
+        return peak
+
+    say("step 3: tensile strength")
+    c = 4.0 * a.ft
+    T, ft, _ = secant_search(lambda t: tension(t, c), a.ft, 0.7 * a.ft, a.tol, a.iterations, say,
+                             "T")
+    say("step 3: compressive strength")
+    c, fc, _ = secant_search(lambda cc: compression(T, cc), a.fc, c, a.tol, a.iterations, say,
+                             "c")
+    # c also acts in tension: check and correct T once
+    ft = tension(T, c)
+    if abs(ft - a.ft) > a.tol * a.ft:
+        T, ft, _ = secant_search(lambda t: tension(t, c), a.ft, T, a.tol, a.iterations, say, "T")
+        fc = compression(T, c)
+
+    # 4. final values, measured on the assembly
+    final = dict(base, T=T, c=c)
+    curve = run_uniaxial(spec, dict(final, T=UNBREAKABLE, c=UNBREAKABLE), work / "final-elastic",
+                         max_strain=1e-4, **common)
+    E_final, nu_final = elastic_moduli(curve)
+    say(f"final: E = {E_final:.4g}, nu = {nu_final:.4f}, ft = {ft:.4g}, fc = {fc:.4g}")
+
+    out = Path(a.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    lines = [
+        "# concrete-dem material parameter file (format: see doc/pair_concrete.md)",
+        "#",
+        f"# concrete:  {a.name}: E = {a.E:.4g} Pa, nu = {a.nu}, ft = {a.ft:.4g} Pa, "
+        f"fc = {a.fc:.4g} Pa" + (f", rho = {a.rho:g} kg/m3" if a.rho else ""),
+        f"# assembly:  {a.data} ({a.recipe or 'recipe not given'}), gamma = {a.gamma}",
+        f"# specimen:  length {a.length} m, " +
+        (f"cylinder radius {a.radius} m" if a.radius > 0 else f"block, area {area:.6g} m2"),
+        f"# calibrated by tools/calibrate.py: strain rate {a.strain_rate} 1/s, local damping "
+        f"{a.damping}, {say.count} tests in {time.time() - say.start:.0f} s",
+        f"# measured:  E = {E_final:.4g} Pa, nu = {nu_final:.4f}, ft = {ft:.4g} Pa, "
+        f"fc = {fc:.4g} Pa",
+        f"# macro-micro fit: alpha {alpha:.5g}, beta {beta:.5g}, chi {chi:.5g} "
+        f"(misfit {rms:.2%}) from Ks/Kn = {a.ratios}",
+        "#",
+        "# units: SI (Pa), angles in degrees; use with pair_style concrete gamma " + f"{a.gamma}",
+        f"E      {E_in:.6g}",
+        f"nu     {nu_target:.6g}",
+        f"alpha  {alpha:.6g}",
+        f"beta   {beta:.6g}",
+        f"chi    {chi:.6g}",
+        f"T      {T:.6g}",
+        f"c      {c:.6g}",
+        f"phi_i  {a.phi_i:g}",
+        f"phi_c  {a.phi_c:g}",
+        f"zeta   {a.zeta:g}",
+    ]
+    out.write_text("\n".join(lines) + "\n")
+    say(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,89 @@
+"""Quasi-static uniaxial tests through build/lmp (examples/calibration/in.uniaxial) and what
+they measure: Young's modulus, Poisson ratio, peak stress."""
+
+import os
+import shutil
+import subprocess
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+DECK = ROOT / "examples" / "calibration" / "in.uniaxial"
+COEFFS = ("E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c", "zeta")
+
+
+@dataclass
+class Specimen:
+    """A specimen data file and its geometry (cylinder about z when radius > 0)."""
+
+    datafile: Path
+    length: float
+    area: float
+    radius: float = 0.0
+    recipe: str = ""
+
+
+@dataclass
+class Curve:
+    strain: np.ndarray
+    stress: np.ndarray
+    lateral: np.ndarray
+    broken: np.ndarray
+    log: Path = field(default=None)
+
+    def peak(self):
+        """Peak stress and the strain where it is reached."""
+        k = int(np.argmax(self.stress))
+        return float(self.stress[k]), float(self.strain[k])
+
+
+def lammps_executable():
+    return os.environ.get("CDEM_LMP", str(ROOT / "build" / "lmp"))
+
+
+def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strain_rate=1.0,
+                 max_strain=1e-4, damping=0.7, nprocs=1, dt_fraction=0.3, timeout=3600):
+    """Runs one test; returns its Curve. coeffs: dict with the ten pair_coeff keywords."""
+    missing = [k for k in COEFFS if k not in coeffs]
+    if missing:
+        raise ValueError(f"run_uniaxial: missing coefficients {missing}")
+    workdir = Path(workdir)
+    workdir.mkdir(parents=True, exist_ok=True)
+    variables = {"datafile": Path(specimen.datafile).resolve(), "length": specimen.length,
+                 "area": specimen.area, "radius": specimen.radius, "mode": mode,
+                 "gamma": gamma, "strain_rate": strain_rate, "max_strain": max_strain,
+                 "lambda": damping, "dt_fraction": dt_fraction, "out": "uniaxial"}
+    variables.update({k: repr(float(coeffs[k])) for k in COEFFS})
+    cmd = [lammps_executable(), "-in", str(DECK), "-log", "log.lammps", "-nocite",
+           "-screen", "none"]
+    for name, value in variables.items():
+        cmd += ["-var", name, str(value)]
+    if nprocs > 1:
+        mpirun = shutil.which("mpirun") or "mpirun"
+        extra = ["--allow-run-as-root"] if os.geteuid() == 0 else []
+        cmd = [mpirun, *extra, "--oversubscribe", "-np", str(nprocs)] + cmd
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout,
+                          env=env)
+    log = workdir / "log.lammps"
+    text = log.read_text() if log.exists() else ""
+    if proc.returncode != 0 or "ERROR" in text:
+        tail = "\n".join((text or proc.stdout + proc.stderr).splitlines()[-15:])
+        raise RuntimeError(f"uniaxial test failed in {workdir}:\n{tail}")
+    data = np.loadtxt(workdir / "uniaxial.curve", comments="#", ndmin=2)
+    return Curve(strain=data[:, 1], stress=data[:, 2], lateral=data[:, 3], broken=data[:, 4],
+                 log=log)
+
+
+def elastic_moduli(curve, skip=0.2):
+    """E and nu from the slopes of stress and lateral strain against axial strain, fitted on
+    the curve after the first `skip` fraction of the strain (the loading ramp)."""
+    eps = curve.strain
+    keep = eps >= skip * eps.max()
+    if keep.sum() < 5:
+        raise ValueError("too few points on the curve to fit the elastic moduli")
+    E = np.polyfit(eps[keep], curve.stress[keep], 1)[0]
+    nu = np.polyfit(eps[keep], curve.lateral[keep], 1)[0]
+    return float(E), float(nu)
