@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from concretedem.concrete_file import read_parameter_file
 from concretedem.uniaxial import Specimen, elastic_moduli, run_uniaxial
 from lmprun import run_deck
 
@@ -30,15 +31,6 @@ write_data block.data nocoeff
 A = 2.8284271247461903e-3
 
 
-def read_parameters(path):
-    values = {}
-    for line in Path(path).read_text().splitlines():
-        line = line.split("#")[0].split()
-        if len(line) == 2:
-            values[line[0]] = float(line[1])
-    return values
-
-
 @pytest.fixture(scope="module")
 def calibrated(tmp_path_factory):
     work = tmp_path_factory.mktemp("calibration")
@@ -56,7 +48,7 @@ def calibrated(tmp_path_factory):
 def test_calibration_reports_progress_and_writes_a_complete_file(calibrated):
     _, out, stdout = calibrated
     assert "step 1: elastic tests" in stdout and "test 1:" in stdout
-    values = read_parameters(out)
+    values = read_parameter_file(out)
     assert set(values) == {"E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c", "zeta"}
     header = out.read_text()
     assert "FCC block" in header and "measured:" in header and "quick test" in header
@@ -64,7 +56,7 @@ def test_calibration_reports_progress_and_writes_a_complete_file(calibrated):
 
 def test_written_values_reproduce_the_measured_modulus(calibrated):
     work, out, _ = calibrated
-    values = read_parameters(out)
+    values = read_parameter_file(out)
     measured = float(re.search(r"measured:\s+E = ([0-9.e+-]+)", out.read_text()).group(1))
     spec = Specimen(work / "block.data", 8 * A, 16 * A * A)
     curve = run_uniaxial(spec, dict(values, T=1e15, c=1e15), work / "check", strain_rate=5,

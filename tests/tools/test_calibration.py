@@ -51,3 +51,23 @@ def test_bisection_finds_the_target_and_reports_an_unreachable_one():
     assert len(calls) > 3
     with pytest.raises(ValueError, match=r"outside \[0.2, 200\]"):
         bisect_monotonic(lambda t: 2.0 * t, 500.0, 0.1, 100.0)
+
+
+def test_parameter_files_read_like_lammps_reads_them(tmp_path):
+    from pathlib import Path
+
+    from concretedem.concrete_file import read_parameter_file
+    root = Path(__file__).resolve().parents[2]
+    for path in sorted((root / "potentials").glob("*.concrete")):
+        values = read_parameter_file(path)
+        assert set(values) == {"E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c",
+                               "zeta"}
+    values = read_parameter_file(root / "potentials" / "illustrative.concrete")
+    assert values["E"] == 30e9 and values["phi_c"] == 20.0
+    bad = tmp_path / "bad.concrete"
+    bad.write_text("E 30e9\nnu 0.2 0.3\n")
+    with pytest.raises(ValueError, match="bad.concrete:2"):
+        read_parameter_file(bad)
+    bad.write_text("E 30e9\n")
+    with pytest.raises(ValueError, match="missing keyword"):
+        read_parameter_file(bad)

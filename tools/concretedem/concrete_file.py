@@ -1,0 +1,37 @@
+"""Reads and writes potentials/*.concrete parameter files for the Python tools.
+
+The format is the one of src/concrete_params.h, which LAMMPS uses: one `keyword value` pair per
+line, `#` starts a comment, each of the ten keywords exactly once. This reader follows the same
+rules and error messages (file:line) so that a file the tools accept is one LAMMPS accepts; the
+tests read the shipped files with both.
+"""
+
+from pathlib import Path
+
+KEYWORDS = ("E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c", "zeta")
+
+
+def read_parameter_file(path):
+    """dict keyword -> float; ValueError naming file:line for a bad line, an unknown or
+    repeated keyword, and naming the file for a missing keyword."""
+    values = {}
+    for number, raw in enumerate(Path(path).read_text().splitlines(), start=1):
+        words = raw.split("#", 1)[0].split()
+        if not words:
+            continue
+        where = f"{path}:{number}"
+        if len(words) != 2:
+            raise ValueError(f"{where}: expected 'keyword value', got {raw.strip()!r}")
+        key, text = words
+        if key not in KEYWORDS:
+            raise ValueError(f"{where}: unknown keyword '{key}'")
+        if key in values:
+            raise ValueError(f"{where}: keyword '{key}' given twice")
+        try:
+            values[key] = float(text)
+        except ValueError:
+            raise ValueError(f"{where}: '{text}' is not a number") from None
+    missing = [k for k in KEYWORDS if k not in values]
+    if missing:
+        raise ValueError(f"{path}: missing keyword(s) {', '.join(missing)}")
+    return values

@@ -1,0 +1,64 @@
+#!/usr/bin/env python3
+"""Runs the quasi-static uniaxial tests of examples/calibration/in.uniaxial with a parameter
+file and prints what they measure: E and nu (elastic compression), ft (tension), fc
+(compression), optionally again at half the loading rate.
+
+    uniaxial_test.py --data specimen.data --length 0.036 --radius 0.018 \\
+        --potential potentials/compression-60.concrete [--rate-halving]
+"""
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from concretedem.concrete_file import read_parameter_file  # noqa: E402
+from concretedem.uniaxial import Specimen, elastic_moduli, run_uniaxial  # noqa: E402
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--data", required=True)
+    p.add_argument("--length", type=float, required=True)
+    p.add_argument("--radius", type=float, default=0.0)
+    p.add_argument("--area", type=float, default=0.0)
+    p.add_argument("--potential", required=True, help="a potentials/*.concrete file")
+    p.add_argument("--gamma", type=float, default=1.5)
+    p.add_argument("--strain-rate", type=float, default=1.0)
+    p.add_argument("--damping", type=float, default=0.7)
+    p.add_argument("--rate-halving", action="store_true",
+                   help="repeat the strength tests at half the loading rate")
+    p.add_argument("--nprocs", type=int, default=1)
+    p.add_argument("--workdir", default="uniaxial-work")
+    a = p.parse_args(argv)
+
+    area = math.pi * a.radius**2 if a.radius > 0 else a.area
+    spec = Specimen(Path(a.data), a.length, area, a.radius)
+    values = read_parameter_file(a.potential)
+    work = Path(a.workdir)
+    common = dict(gamma=a.gamma, damping=a.damping, nprocs=a.nprocs)
+
+    curve = run_uniaxial(spec, dict(values, T=1e15, c=1e15), work / "elastic",
+                         strain_rate=a.strain_rate, max_strain=1e-4, **common)
+    E, nu = elastic_moduli(curve)
+    print(f"E  = {E:.4g} Pa, nu = {nu:.4f}", flush=True)
+    rates = [a.strain_rate] + ([a.strain_rate / 2] if a.rate_halving else [])
+    for rate in rates:
+        t = run_uniaxial(spec, values, work / f"tension-{rate:g}", mode="tension",
+                         strain_rate=rate, max_strain=6.0 * values["T"] / E * 3, **common)
+        ft, eps_t = t.peak()
+        c = run_uniaxial(spec, values, work / f"compression-{rate:g}", mode="compression",
+                         strain_rate=rate, max_strain=0.01, **common)
+        fc, eps_c = c.peak()
+        rising = c.stress[-1] >= 0.99 * fc
+        print(f"rate {rate:g} 1/s: ft = {ft:.4g} Pa at strain {eps_t:.3g}, fc = {fc:.4g} Pa at "
+              f"strain {eps_c:.3g}" + (" (still rising at the end of the test)" if rising else ""),
+              flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
