@@ -131,19 +131,26 @@ def main(argv=None):
         nu_target = 0.98 / alpha
         say(f"  nu = {a.nu} is out of reach (nu < 1/alpha = {1 / alpha:.4f}): using {nu_target:.4f}")
     r_target = ratio_for_poisson(nu_target, alpha)
-    base = {"nu": nu_target, "alpha": alpha, "beta": beta, "chi": chi, **fixed}
+    base = {"alpha": alpha, "beta": beta, "chi": chi, **fixed}
+    # the pair style derives r from the nu it is given: nu_in = (1 - r) / (alpha + r)
     E_in = a.E
-    for k in range(5):
-        coeffs = dict(base, E=E_in, T=UNBREAKABLE, c=UNBREAKABLE)
+    for k in range(6):
+        nu_in = (1.0 - r_target) / (alpha + r_target)
+        coeffs = dict(base, E=E_in, nu=nu_in, T=UNBREAKABLE, c=UNBREAKABLE)
         curve = run_uniaxial(spec, coeffs, work / f"elastic-check{k}", max_strain=1e-4, **common)
         E_meas, nu_meas = elastic_moduli(curve)
-        say.test(f"elastic check, E given {E_in:.4g}", f"E = {E_meas:.4g}, nu = {nu_meas:.4f}")
-        if abs(E_meas - a.E) <= 0.01 * a.E:
+        say.test(f"elastic check, E given {E_in:.4g}, Ks/Kn = {r_target:.4f}",
+                 f"E = {E_meas:.4g}, nu = {nu_meas:.4f}")
+        if abs(E_meas - a.E) <= 0.01 * a.E and abs(nu_meas - nu_target) <= 0.01:
             break
         E_in = corrected_young_modulus(E_in, a.E, E_meas)
+        # Newton step on nu(r) with the slope of the fitted Eq. 3, kept inside (0, 1]
+        slope = -(alpha + 1.0) / (alpha + r_target) ** 2
+        r_target = min(1.0, max(1e-3, r_target + (nu_target - nu_meas) / slope))
     else:
-        say(f"  the stiffness correction did not converge to 1 % in 5 tests (last E = "
-            f"{E_meas:.4g}); the loading may be too fast for a quasi-static measurement")
+        say(f"  E and nu did not both converge (1 %, 0.01) in 6 tests (last E = {E_meas:.4g}, "
+            f"nu = {nu_meas:.4f}); the loading may be too fast for a quasi-static measurement")
+    base["nu"] = (1.0 - r_target) / (alpha + r_target)
     base["E"] = E_in
     say(f"step 2: r = Ks/Kn = {r_target:.4f}, E given to the pair style {E_in:.4g}")
 
@@ -203,7 +210,7 @@ def main(argv=None):
         "#",
         "# units: SI (Pa), angles in degrees; use with pair_style concrete gamma " + f"{a.gamma}",
         f"E      {E_in:.6g}",
-        f"nu     {nu_target:.6g}",
+        f"nu     {base['nu']:.6g}",
         f"alpha  {alpha:.6g}",
         f"beta   {beta:.6g}",
         f"chi    {chi:.6g}",
