@@ -134,6 +134,7 @@ def main(argv=None):
     base = {"alpha": alpha, "beta": beta, "chi": chi, **fixed}
     # the pair style derives r from the nu it is given: nu_in = (1 - r) / (alpha + r)
     E_in = a.E
+    seen = []    # (r, measured nu)
     for k in range(6):
         nu_in = (1.0 - r_target) / (alpha + r_target)
         coeffs = dict(base, E=E_in, nu=nu_in, T=UNBREAKABLE, c=UNBREAKABLE)
@@ -144,8 +145,12 @@ def main(argv=None):
         if abs(E_meas - a.E) <= 0.01 * a.E and abs(nu_meas - nu_target) <= 0.01:
             break
         E_in = corrected_young_modulus(E_in, a.E, E_meas)
-        # Newton step on nu(r) with the slope of the fitted Eq. 3, kept inside (0, 1]
+        # nu(r): a step with the slope of the fitted Eq. 3 first, then secant steps on the
+        # measured values; kept inside (0, 1]
+        seen.append((r_target, nu_meas))
         slope = -(alpha + 1.0) / (alpha + r_target) ** 2
+        if len(seen) >= 2 and seen[-1][1] != seen[-2][1]:
+            slope = (seen[-1][1] - seen[-2][1]) / (seen[-1][0] - seen[-2][0])
         r_target = min(1.0, max(1e-3, r_target + (nu_target - nu_meas) / slope))
     else:
         say(f"  E and nu did not both converge (1 %, 0.01) in 6 tests (last E = {E_meas:.4g}, "
