@@ -13,9 +13,10 @@ through build/lmp; progress is printed as it goes):
      of the assembly at each r give alpha, beta, chi of Eq. 3 (least squares);
   2. r for the target nu from the fitted alpha; an elastic test with the target E gives the
      measured E, and the E given to the pair style is scaled so that the measured E matches;
-  3. T from tension tests (ft is proportional to T for the other parameters fixed: secant
-     iterations on ft(T)), then c from compression tests (secant iterations on fc(c));
-     phi_i, phi_c and zeta are kept at the values given (defaults 30, 20, 3 degrees/-);
+  3. T from tension tests (ft is nearly proportional to T: secant iterations on ft(T)), then
+     c from compression tests (secant iterations on fc(c), c >= T/2); when fc stays above
+     the target at c = T/2, phi_i is lowered instead (secant on fc(phi_i)); then T again if
+     ft moved; phi_c and zeta are kept at the values given (defaults 20 degrees and 3);
   4. a final tension and compression test with the values found; the file's header records
      the targets, the recipe of the assembly and what the final tests measured.
 """
@@ -47,28 +48,33 @@ class Progress:
         self(f"test {self.count}: {what}: {result}")
 
 
-def secant_search(measure, target, x0, rel_tol, max_iter, progress, name):
-    """x with measure(x) = target for measure roughly proportional to x (strengths against
-    T or c): x1 = x0 target/f(x0), then secant steps. Returns (x, f(x), history)."""
-    history = []
-    x, f = x0, measure(x0)
-    history.append((x, f))
-    progress(f"  {name} = {x:.4g} -> {f:.4g} (target {target:.4g})")
-    x_next = x * target / f if f > 0 else 2 * x
+def secant_search(measure, target, x0, rel_tol, max_iter, progress, name, known=(),
+                  bounds=(0.0, float("inf"))):
+    """x with measure(x) = target for measure increasing in x, roughly proportional (strengths
+    against T, c or tan(phi)): secant steps from the points in `known` ((x, f) already
+    measured) or from x0, kept inside bounds. Returns (x, f(x), history): the best point."""
+    history = list(known)
+    if not history:
+        history.append((x0, measure(x0)))
+        progress(f"  {name} = {x0:.4g} -> {history[-1][1]:.4g} (target {target:.4g})")
+    lo, hi = bounds
     for _ in range(max_iter):
+        x, f = min(history, key=lambda h: abs(h[1] - target))
         if abs(f - target) <= rel_tol * target:
             break
-        x_prev, f_prev = x, f
-        x = max(x_next, 1e-3 * x_prev)
-        f = measure(x)
-        history.append((x, f))
-        progress(f"  {name} = {x:.4g} -> {f:.4g} (target {target:.4g})")
-        if f == f_prev:
-            x_next = x * target / f
+        if len(history) >= 2:
+            (x1, f1), (x2, f2) = sorted(history, key=lambda h: abs(h[1] - target))[:2]
+            x_next = x1 + (target - f1) * (x2 - x1) / (f2 - f1) if f2 != f1 else x1
         else:
-            x_next = x + (target - f) * (x - x_prev) / (f - f_prev)
-            if x_next <= 0:
-                x_next = x * target / f
+            x_next = x * target / f if f > 0 else 2 * x
+        if not x_next > lo:
+            x_next = 0.5 * (lo + x) if lo > 0 else 0.5 * x
+        x_next = min(x_next, hi)
+        if any(abs(x_next - h[0]) <= 1e-6 * abs(x_next) for h in history):
+            break    # no new point to try: the target is out of reach within the bounds
+        f_next = measure(x_next)
+        history.append((x_next, f_next))
+        progress(f"  {name} = {x_next:.4g} -> {f_next:.4g} (target {target:.4g})")
     best = min(history, key=lambda h: abs(h[1] - target))
     return best[0], best[1], history
 
@@ -170,10 +176,14 @@ def main(argv=None):
 
     def compression(T, c):
         strain = 4.0 * a.fc / a.E
-        curve = run_uniaxial(spec, dict(base, T=T, c=c), work / f"compression-T{T:.4g}-c{c:.4g}",
+        phi = base["phi_i"]
+        curve = run_uniaxial(spec, dict(base, T=T, c=c),
+                             work / f"compression-T{T:.4g}-c{c:.4g}-phi{phi:.4g}",
                              mode="compression", max_strain=strain, **common)
         peak, _ = curve.peak()
-        say.test(f"compression T = {T:.4g}, c = {c:.4g}", f"fc = {peak:.4g}")
+        rising = " (no peak within the test)" if curve.stress[-1] >= 0.99 * peak else ""
+        say.test(f"compression T = {T:.4g}, c = {c:.4g}, phi_i = {phi:.4g}",
+                 f"fc = {peak:.4g}{rising}")
         return peak
 
     say("step 3: tensile strength")
@@ -181,8 +191,29 @@ def main(argv=None):
     T, ft, _ = secant_search(lambda t: tension(t, c), a.ft, 0.7 * a.ft, a.tol, a.iterations, say,
                              "T")
     say("step 3: compressive strength")
-    c, fc, _ = secant_search(lambda cc: compression(T, cc), a.fc, c, a.tol, a.iterations, say,
-                             "c")
+    # c first, kept at least T / 2; if fc stays above the target there, phi_i takes over
+    c_low = 0.5 * T
+    f_c = compression(T, c)
+    known = [(c, f_c)]
+    limit = ""
+    if f_c > a.fc * (1 + a.tol):
+        f_low = compression(T, c_low)
+        known.append((c_low, f_low))
+        if f_low > a.fc * (1 + a.tol):
+            c, fc = c_low, f_low
+            say(f"  fc = {f_low:.4g} > target at c = T/2: lowering phi_i instead of c")
+
+            def with_phi(phi):
+                base["phi_i"] = phi
+                return compression(T, c)
+
+            phi, fc, _ = secant_search(with_phi, a.fc, a.phi_i, a.tol, a.iterations, say, "phi_i",
+                                       known=[(a.phi_i, f_low)], bounds=(0.0, 60.0))
+            base["phi_i"] = phi
+            limit = f"c at its lower bound T/2; phi_i lowered to {phi:.3g}"
+    if not limit:
+        c, fc, _ = secant_search(lambda cc: compression(T, cc), a.fc, c, a.tol, a.iterations,
+                                 say, "c", known=known, bounds=(c_low, 100.0 * a.fc))
     # c also acts in tension: check and correct T once
     ft = tension(T, c)
     if abs(ft - a.ft) > a.tol * a.ft:
@@ -210,6 +241,7 @@ def main(argv=None):
         f"{a.damping}, {say.count} tests in {time.time() - say.start:.0f} s",
         f"# measured:  E = {E_final:.4g} Pa, nu = {nu_final:.4f}, ft = {ft:.4g} Pa, "
         f"fc = {fc:.4g} Pa",
+        *([f"# limit:     {limit}"] if limit else []),
         f"# macro-micro fit: alpha {alpha:.5g}, beta {beta:.5g}, chi {chi:.5g} "
         f"(misfit {rms:.2%}) from Ks/Kn = {a.ratios}",
         "#",
@@ -221,7 +253,7 @@ def main(argv=None):
         f"chi    {chi:.6g}",
         f"T      {T:.6g}",
         f"c      {c:.6g}",
-        f"phi_i  {a.phi_i:g}",
+        f"phi_i  {base['phi_i']:.6g}",
         f"phi_c  {a.phi_c:g}",
         f"zeta   {a.zeta:g}",
     ]
