@@ -7,6 +7,7 @@
 
 #include "compute_damage_atom.h"
 #include "compute_link_local.h"
+#include "create_packing.h"
 #include "fix_concrete_links.h"
 #include "pair_concrete.h"
 #include "version.h"
@@ -31,6 +32,11 @@ static Compute *damage_atom_creator(LAMMPS *lmp, int argc, char **argv)
 static Compute *link_local_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new ComputeLinkLocal(lmp, argc, argv);
+}
+
+static Command *create_packing_creator(LAMMPS *lmp)
+{
+  return new CreatePacking(lmp);
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -64,5 +70,11 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "link/local";
   plugin.info = "concrete-dem: per-link data of pair style concrete for dump local";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &link_local_creator;
+  (*register_plugin)(&plugin, lmp);
+
+  plugin.style = "command";
+  plugin.name = "create_packing";
+  plugin.info = "concrete-dem: dense polydisperse sphere packing in a block or cylinder region";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &create_packing_creator;
   (*register_plugin)(&plugin, lmp);
 }

@@ -687,9 +687,11 @@ class SpherePacker {
     iter = std::min(iter, opt.max_iterations);
     if (!done) {
       const double reached = shrunk_fraction(shrink, goal);
-      throw PackingNotReached("solid fraction " + fmt(fraction) + " not reached after " +
-                                  std::to_string(iter) + " iterations: largest overlap " +
-                                  fmt(1.0 - s_in * shrink) +
+      const std::string what = opt.count > 0
+          ? "solid fraction " + fmt(fraction) + " of count " + std::to_string(opt.count)
+          : "solid fraction " + fmt(opt.fraction);
+      throw PackingNotReached(what + " not reached after " + std::to_string(iter) +
+                                  " iterations: largest overlap " + fmt(1.0 - s_in * shrink) +
                                   " of the sum of radii; shrunk to no overlap the spheres fill " +
                                   fmt(reached) + ": ask for a lower fraction or a larger tolerance",
                               reached, fraction, iter);
