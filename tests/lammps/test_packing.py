@@ -13,7 +13,8 @@ import pytest
 
 from concretedem.lammpsio import read_dump, read_thermo, sorted_by_id
 from concretedem.links import pairs_within_range
-from lmprun import LammpsError, run_deck
+from concretedem.specimen import Cylinder, check, read_sphere_data
+from lmprun import PLUGIN, LammpsError, run_deck
 
 ROOT = Path(__file__).resolve().parents[2]
 POT = ROOT / "potentials" / "illustrative.concrete"
@@ -21,6 +22,7 @@ POT = ROOT / "potentials" / "illustrative.concrete"
 # a cylinder of radius 6 mm and height 12 mm along z, diameters 0.8 to 1.6 mm
 R, H = 6.0e-3, 12.0e-3
 DECK = """
+${plugin}
 units           si
 atom_style      sphere
 atom_modify     map array
@@ -38,8 +40,9 @@ run             0
 OPTIONS = "distribution volume fraction 0.56 seed 4711"
 
 
-def pack(workdir, options=OPTIONS, nprocs=1, grid="* * *", deck=DECK):
+def pack(workdir, options=OPTIONS, nprocs=1, grid="* * *", deck=DECK, plugin=False):
     text = deck.replace("${grid}", grid).replace("${options}", options)
+    text = text.replace("${plugin}", f"plugin load {PLUGIN}" if plugin else "")
     log = run_deck(text, workdir, nprocs=nprocs)
     words = [line.split() for line in log.splitlines() if line.startswith("RESULT ")][0]
     count, fraction, overlap, coordination, density = (float(w) for w in words[1:])
@@ -118,6 +121,12 @@ def test_same_atoms_on_two_ranks(tmp_path, serial, grid):
     assert par["count"] == serial["count"]
     for key in ("id", "radius", "mass", "x", "y", "z"):
         np.testing.assert_array_equal(par["atoms"][key], serial["atoms"][key])
+
+
+def test_plugin_gives_the_same_packing(tmp_path, serial):
+    plug = pack(tmp_path, plugin=True)
+    for key in ("id", "radius", "mass", "x", "y", "z"):
+        np.testing.assert_array_equal(plug["atoms"][key], serial["atoms"][key])
 
 
 def test_specimen_density_gives_the_specimen_mass(tmp_path):
@@ -266,3 +275,24 @@ def test_unreachable_fraction_stops_with_the_fraction_reached(tmp_path):
     assert "solid fraction 0.7 not reached after" in log
     reached = float(log.split("the spheres fill ")[1].split(":")[0])
     assert 0.3 < reached < 0.7
+
+
+@pytest.mark.parametrize("deck, cylinder, count", [
+    ("in.compression", Cylinder(2, 0.0, 0.0, 0.018, 0.0, 0.036), 6790),
+    ("in.spalling", Cylinder(2, 0.0, 0.0, 0.020, 0.0, 0.120), 7001),
+])
+def test_the_paper_specimens_of_the_examples(tmp_path, deck, cylinder, count):
+    """examples/specimens: both specimens of the paper, checked from their data files."""
+    text = (ROOT / "examples" / "specimens" / deck).read_text()
+    run_deck(text, tmp_path)
+    atoms = read_sphere_data(tmp_path / (deck[3:] + ".data"))
+    s = check(atoms["x"], atoms["diameter"] / 2, cylinder, gamma=1.5)
+    assert s["count"] == count
+    assert s["fraction"] >= 0.60
+    assert s["max_overlap"] <= 1e-3
+    assert s["min_clearance"] >= 0.0
+    assert np.all(np.abs(s["fabric_eigenvalues"] - 1 / 3) <= 0.1 / 3)
+    # element density: the assembly has the specimen's mass
+    mass = np.sum(atoms["density"] * np.pi / 6 * atoms["diameter"]**3)
+    rho = 2500.0 if "compression" in deck else 2350.0
+    assert mass == pytest.approx(rho * cylinder.volume(), rel=1e-9)

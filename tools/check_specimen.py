@@ -1,0 +1,56 @@
+#!/usr/bin/env python3
+"""Checks a packed specimen from its LAMMPS data file (atom_style sphere), independently of
+create_packing: count, solid fraction, largest overlap, clearance to the walls, links per
+element and the fabric tensor of the links away from the walls.
+
+    check_specimen.py compression.data --cylinder z 0 0 0.018 0 0.036
+    check_specimen.py block.data --block 0 0.1 0 0.1 0 0.1 --gamma 1.3
+"""
+
+import argparse
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from concretedem.specimen import Block, Cylinder, check, read_sphere_data  # noqa: E402
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("data", help="LAMMPS data file (atom_style sphere)")
+    shape = p.add_mutually_exclusive_group(required=True)
+    shape.add_argument("--cylinder", nargs=6, metavar=("AXIS", "C1", "C2", "R", "LO", "HI"),
+                       help="the region cylinder's parameters, as in LAMMPS")
+    shape.add_argument("--block", nargs=6, type=float,
+                       metavar=("XLO", "XHI", "YLO", "YHI", "ZLO", "ZHI"))
+    p.add_argument("--gamma", type=float, default=1.5, help="interaction range (default 1.5)")
+    p.add_argument("--margin", type=float,
+                   help="fabric of the links whose midpoint is deeper than this inside "
+                        "(default: the largest diameter)")
+    args = p.parse_args(argv)
+
+    if args.cylinder:
+        axis = "xyz".index(args.cylinder[0])
+        region = Cylinder(axis, *(float(v) for v in args.cylinder[1:]))
+    else:
+        b = args.block
+        region = Block(b[0::2], b[1::2])
+    atoms = read_sphere_data(args.data)
+    s = check(atoms["x"], atoms["diameter"] / 2, region, args.gamma, args.margin)
+    eig = s["fabric_eigenvalues"]
+    print(f"{args.data}")
+    print(f"  elements               {s['count']}")
+    print(f"  diameters              {s['dmin']:.4g} to {s['dmax']:.4g}")
+    print(f"  solid fraction         {s['fraction']:.4f}")
+    print(f"  largest overlap        {s['max_overlap']:.3g} of Ra + Rb (negative: none)")
+    print(f"  smallest clearance     {s['min_clearance']:.3g} (sphere surface to wall)")
+    print(f"  links per element      {s['links_per_element']:.3f} (gamma {args.gamma})")
+    print(f"  fabric eigenvalues     {eig[0]:.4f} {eig[1]:.4f} {eig[2]:.4f} "
+          f"({s['fabric_pairs']} links with the midpoint deeper than {s['fabric_margin']:.4g}; "
+          f"largest deviation from 1/3: {100 * abs(eig - 1 / 3).max() * 3:.1f} %)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
