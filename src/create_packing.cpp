@@ -239,6 +239,7 @@ void CreatePacking::command(int narg, char **arg)
         utils::logmesg(
             lmp, "  create_packing: iteration {}, outer scale {:.5f}, inner {:.5f}, {:.1f} s\n",
             iter, s_out, s_in, platform::walltime() - time0);
+        utils::flush_buffers(lmp);
       };
       const auto res = ConcreteDEM::pack_spheres(shape, dist, opt);
       x = res.x;

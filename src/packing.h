@@ -419,7 +419,7 @@ class PairFinder {
     if (n == 0) rmin = rmax = 1.0;
     const double h0 = 2.0 * scale * rmax + skin, hmin = 2.0 * scale * rmin + skin;
     // finer levels while they are useful and the cells stay few (memory linear in n)
-    const double max_cells = 16.0 * static_cast<double>(n) + 4096.0;
+    const double max_cells = 8.0 * static_cast<double>(n) + 4096.0;
     auto cells_of = [&](double h) {
       double c = 1.0;
       for (int k = 0; k < 3; ++k) c *= std::max(1.0, std::floor((bhi[k] - blo[k]) / h));
@@ -449,7 +449,7 @@ class PairFinder {
       offset += cells;
     }
     level.resize(n);
-    key.resize(n);
+    std::vector<long> key(n);
     for (std::size_t i = 0; i < n; ++i) {
       int l = 0;
       const double need = 2.0 * scale * r[i] + skin;
@@ -463,12 +463,12 @@ class PairFinder {
     for (std::size_t i = 0; i < n; ++i) ++start[key[i] + 1];
     for (long c = 0; c < offset; ++c) start[c + 1] += start[c];
     order_.resize(n);
-    std::vector<long> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) order_[fill[key[i]]++] = static_cast<long>(i);
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) order_[fill[key[i]]++] = static_cast<int>(i);
   }
 
   // the spheres by level and cell (good memory order)
-  const std::vector<long> &order() const { return order_; }
+  const std::vector<int> &order() const { return order_; }
 
   // calls f(i, j) once per pair with |x_i - x_j| < scale (r_i + r_j) + skin; the calls for
   // the first sphere i come grouped, i following order()
@@ -544,7 +544,7 @@ class PairFinder {
   int nlevels = 1;
   std::vector<Level> levels;
   std::vector<int> level;
-  std::vector<long> key, start, order_;
+  std::vector<int> start, order_;
 };
 
 /* ---------------------------------------------------------------------
