@@ -7,6 +7,7 @@
 
 #include "compute_damage_atom.h"
 #include "compute_link_local.h"
+#include "create_packing.h"
 #include "fix_concrete_links.h"
 #include "fix_damping_local.h"
 #include "fix_platen.h"
@@ -43,6 +44,11 @@ static Compute *damage_atom_creator(LAMMPS *lmp, int argc, char **argv)
 static Compute *link_local_creator(LAMMPS *lmp, int argc, char **argv)
 {
   return new ComputeLinkLocal(lmp, argc, argv);
+}
+
+static Command *create_packing_creator(LAMMPS *lmp)
+{
+  return new CreatePacking(lmp);
 }
 
 extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
@@ -88,5 +94,9 @@ extern "C" void lammpsplugin_init(void *lmp, void *handle, void *regfunc)
   plugin.name = "damping/local";
   plugin.info = "concrete-dem: Cundall's non-viscous local damping";
   plugin.creator.v2 = (lammpsplugin_factory2 *) &damping_local_creator;
+  plugin.style = "command";
+  plugin.name = "create_packing";
+  plugin.info = "concrete-dem: dense polydisperse sphere packing in a block or cylinder region";
+  plugin.creator.v1 = (lammpsplugin_factory1 *) &create_packing_creator;
   (*register_plugin)(&plugin, lmp);
 }
