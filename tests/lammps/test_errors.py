@@ -59,3 +59,10 @@ def test_malformed_parameter_file_names_file_and_line(tmp_path):
     with pytest.raises(LammpsError) as err:
         run_deck(deck(coeff=str(bad)), tmp_path)
     assert f"{bad}:3: expected 'keyword value'" in err.value.log
+
+
+@pytest.mark.parametrize("potfile", sorted((__import__("pathlib").Path(__file__).resolve()
+                                            .parents[2] / "potentials").glob("*.concrete")),
+                         ids=lambda p: p.name)
+def test_every_shipped_parameter_file_is_accepted_by_lammps(tmp_path, potfile):
+    assert "created 1 links" in run_deck(deck(coeff=str(potfile)), tmp_path)
