@@ -217,7 +217,8 @@ def main(argv=None):
     # c also acts in tension: check and correct T once
     ft = tension(T, c)
     if abs(ft - a.ft) > a.tol * a.ft:
-        T, ft, _ = secant_search(lambda t: tension(t, c), a.ft, T, a.tol, a.iterations, say, "T")
+        T, ft, _ = secant_search(lambda t: tension(t, c), a.ft, T, a.tol, a.iterations, say, "T",
+                                 known=[(T, ft)])
         fc = compression(T, c)
 
     # 4. final values, measured on the assembly

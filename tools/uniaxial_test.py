@@ -38,6 +38,13 @@ def main(argv=None):
     area = math.pi * a.radius**2 if a.radius > 0 else a.area
     spec = Specimen(Path(a.data), a.length, area, a.radius)
     values = read_parameter_file(a.potential)
+    # the strain windows of tools/calibrate.py: 6 ft/E in tension, 4 fc/E in compression,
+    # with the targets of the file's header
+    import re
+    header = Path(a.potential).read_text()
+    target = {k: float(v) for k, v in re.findall(r"\b(E|ft|fc) = ([0-9.e+-]+) Pa", header.split("measured:")[0])}
+    eps_t = 6.0 * target["ft"] / target["E"] if {"ft", "E"} <= set(target) else 1e-3
+    eps_c = 4.0 * target["fc"] / target["E"] if {"fc", "E"} <= set(target) else 1e-2
     work = Path(a.workdir)
     common = dict(gamma=a.gamma, damping=a.damping, nprocs=a.nprocs)
 
@@ -48,14 +55,14 @@ def main(argv=None):
     rates = [a.strain_rate] + ([a.strain_rate / 2] if a.rate_halving else [])
     for rate in rates:
         t = run_uniaxial(spec, values, work / f"tension-{rate:g}", mode="tension",
-                         strain_rate=rate, max_strain=6.0 * values["T"] / E * 3, **common)
-        ft, eps_t = t.peak()
+                         strain_rate=rate, max_strain=eps_t, **common)
+        ft, at_t = t.peak()
         c = run_uniaxial(spec, values, work / f"compression-{rate:g}", mode="compression",
-                         strain_rate=rate, max_strain=0.01, **common)
-        fc, eps_c = c.peak()
+                         strain_rate=rate, max_strain=eps_c, **common)
+        fc, at_c = c.peak()
         rising = c.stress[-1] >= 0.99 * fc
-        print(f"rate {rate:g} 1/s: ft = {ft:.4g} Pa at strain {eps_t:.3g}, fc = {fc:.4g} Pa at "
-              f"strain {eps_c:.3g}" + (" (still rising at the end of the test)" if rising else ""),
+        print(f"rate {rate:g} 1/s: ft = {ft:.4g} Pa at strain {at_t:.3g}, fc = {fc:.4g} Pa at "
+              f"strain {at_c:.3g}" + (" (still rising at the end of the test)" if rising else ""),
               flush=True)
     return 0
 
