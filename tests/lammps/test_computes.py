@@ -12,6 +12,7 @@ import pytest
 
 from concretedem.lammpsio import read_dump, read_thermo, sorted_by_id
 from concretedem.links import pairs_within_range
+from closed_form import link_stiffness
 from lmprun import PLUGIN, LammpsError, run_deck
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -126,7 +127,6 @@ def test_link_rows_of_a_group_have_both_atoms_in_it(created):
 # ---------------------------------------------------------------------------------------------
 # two elements: the link row follows the closed-form law
 
-E, NU, ALPHA, BETA, CHI = 30e9, 0.2, 3.0, 2.0, 1.0
 T, COHESION, PHI_I = 2.8e6, 10e6, 30.0
 R = 1e-3
 D0 = 2.0 * R
@@ -137,9 +137,7 @@ V = 0.01    # m/s, 1e-9 m per step
 
 def stiffness():
     """Kn, Ks from Eq. 3 inverted (SPEC Section 3)."""
-    r = (1 - ALPHA * NU) / (1 + NU)
-    kn = E * S * (ALPHA + r) / (D0 * (BETA + CHI * r))
-    return kn, r * kn
+    return link_stiffness(R, R, D0)
 
 
 TWO = """

@@ -10,19 +10,16 @@ import math
 import numpy as np
 
 from concretedem.lammpsio import read_thermo
+from closed_form import link_stiffness
 from lmprun import run_deck
 
-E, NU, ALPHA, BETA, CHI = 30e9, 0.2, 3.0, 2.0, 1.0
 T, C, PHI_I, PHI_C, ZETA = 2.8e6, 10e6, 30.0, 20.0, 2.0
 RA, RB = 1.0e-3, 0.8e-3
 DT = 1e-7
 
 
 def stiffness(dref):
-    r = (1 - ALPHA * NU) / (1 + NU)
-    S = math.pi * min(RA, RB) ** 2
-    kn = E * S * (ALPHA + r) / (dref * (BETA + CHI * r))
-    return kn, r * kn
+    return link_stiffness(RA, RB, dref)
 
 
 HEAD = """

@@ -7,17 +7,15 @@ import numpy as np
 import pytest
 
 from concretedem.lammpsio import read_thermo
+from closed_form import link_stiffness
 from lmprun import run_deck
 
-E, NU, ALPHA, BETA, CHI = 30e9, 0.2, 3.0, 2.0, 1.0
 R = 1.0e-3
 RHO = 2500.0
 
 
-def kn(d0, radius=R):
-    r = (1 - ALPHA * NU) / (1 + NU)
-    S = math.pi * radius**2
-    return E * S * (ALPHA + r) / (d0 * (BETA + CHI * r))
+def kn(d0):
+    return link_stiffness(R, R, d0)[0]
 
 
 PAIR = """

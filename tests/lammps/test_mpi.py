@@ -10,6 +10,7 @@ import pytest
 
 from concretedem.lammpsio import read_dump, read_thermo, sorted_by_id
 from concretedem.links import pairs_within_range
+from closed_form import link_stiffness
 from lmprun import run_deck
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -303,8 +304,7 @@ def test_contacts_of_never_linked_elements_are_the_overlapping_pairs(tmp_path, n
     ia = np.array([index[int(t)] for t in a])
     ib = np.array([index[int(t)] for t in b])
     rsum = r[ia] + r[ib]
-    ratio = (1 - 3 * 0.2) / 1.2
-    kn = 30e9 * np.pi * np.minimum(r[ia], r[ib]) ** 2 * (3 + ratio) / (rsum * (2 + ratio))
+    kn, _ = link_stiffness(r[ia], r[ib], rsum)
     np.testing.assert_allclose(dist, np.linalg.norm(x[ib] - x[ia], axis=1), rtol=1e-12)
     np.testing.assert_allclose(n, kn * (dist - rsum), rtol=1e-9)
     (thermo,) = read_thermo(tmp_path / "log.lammps")

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from concretedem.lammpsio import read_dump, read_thermo, sorted_by_id
+from closed_form import link_stiffness
 from lmprun import PLUGIN, LammpsError, run_deck
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -189,7 +190,6 @@ def test_outside_error_stops_the_run_past_the_table(tmp_path):
 # ---------------------------------------------------------------------------------------------
 # the force on two platens joined by one link: Kn u
 
-E, NU, ALPHA, BETA, CHI = 30e9, 0.2, 3.0, 2.0, 1.0
 RA, RB = 1.0e-3, 0.8e-3
 
 TWO = """
@@ -231,9 +231,8 @@ def test_force_of_a_link_on_two_platens_is_kn_u_with_the_documented_sign(tmp_pat
     d0 = RA + RB
     run_deck(TWO, tmp_path, variables={"d0": d0, "table": table})
     (run,) = read_thermo(tmp_path / "log.lammps")
-    r = (1 - ALPHA * NU) / (1 + NU)
     S = math.pi * min(RA, RB) ** 2
-    kn = E * S * (ALPHA + r) / (d0 * (BETA + CHI * r))
+    kn, _ = link_stiffness(RA, RB, d0)
     u = run["v_D"] - d0
     assert u.min() < -4e-8 and u.max() > 9e-8, "compression and tension"
     assert kn * u.max() < 2.8e6 * S, "stays below the tensile strength"
@@ -298,8 +297,7 @@ def test_platen_stands_still_during_minimization_and_reports_its_force(tmp_path)
     d0 = RA + RB
     run_deck(MINIMIZE, tmp_path, variables={"d0": d0})
     _, minimization = read_thermo(tmp_path / "log.lammps")
-    r = (1 - ALPHA * NU) / (1 + NU)
-    kn = E * math.pi * min(RA, RB) ** 2 * (ALPHA + r) / (d0 * (BETA + CHI * r))
+    kn, _ = link_stiffness(RA, RB, d0)
     # the link compressed by 30 nm pushes the platen towards -x
     assert minimization["v_D"][0] == pytest.approx(d0 - 3e-8, rel=1e-12)
     assert minimization["f_pa[1]"][0] == pytest.approx(-kn * 3e-8, rel=1e-6)

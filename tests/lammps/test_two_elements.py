@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 from concretedem.lammpsio import read_thermo
+from closed_form import link_stiffness
 from lmprun import PLUGIN, run_deck
 
-E, NU, ALPHA, BETA, CHI = 30e9, 0.2, 3.0, 2.0, 1.0
 T = 2.8e6
 R = 1e-3
 D0 = 2.0 * R
@@ -23,9 +23,7 @@ V = 0.01    # m/s, du = 1e-9 m per step
 
 
 def kn():
-    r = (1 - ALPHA * NU) / (1 + NU)
-    S = math.pi * R**2
-    return E * S * (ALPHA + r) / (D0 * (BETA + CHI * r))
+    return link_stiffness(R, R, D0)[0]
 
 
 DECK = """
