@@ -38,6 +38,16 @@ static constexpr double ROTATIONAL_WEIGHT = 2.5;
 
 using Link = FixConcreteLinks::Link;
 
+// adds a slot of the given state to the counts of "compute pair concrete" (contacts of
+// never-linked elements are not links)
+static inline void tally_link_state(double *counts, int state)
+{
+  if (state == FixConcreteLinks::CONTACT) return;
+  counts[LINKS_CREATED] += 1.0;
+  counts[state == FixConcreteLinks::BROKEN ? LINKS_BROKEN : LINKS_INTACT] += 1.0;
+  if (state == FixConcreteLinks::SOFTENING) counts[LINKS_SOFTENING] += 1.0;
+}
+
 static constexpr double DEG2RAD = PI / 180.0;
 
 /* ---------------------------------------------------------------------- */
@@ -46,7 +56,7 @@ PairConcrete::PairConcrete(LAMMPS *lmp) :
     Pair(lmp), gamma(1.0), links_setup(1), rate_kind(RATE_NONE), coeffs(nullptr), kn_scale(nullptr),
     ratio(nullptr), tan_phi_i(nullptr), tan_phi_c(nullptr), rotation(0), maxrad(0.0),
     dt_critical(0.0), links(nullptr), candidates_built(-1), reverse_mode(REVERSE_FORCES),
-    stiffness(nullptr), nmax_stiffness(0)
+    stiffness(nullptr)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -385,16 +395,7 @@ void PairConcrete::count_links_local(double *one)
   for (int m = 0; m < NCOUNTS; m++) one[m] = 0.0;
   for (int i = 0; i < atom->nlocal; i++) {
     const Link *block = links->links_of(i);
-    for (int k = 0; k < links->npartner[i]; k++) {
-      const int state = block[k].state;
-      if (state == FixConcreteLinks::CONTACT) continue;
-      one[LINKS_CREATED] += 1.0;
-      if (state == FixConcreteLinks::BROKEN)
-        one[LINKS_BROKEN] += 1.0;
-      else
-        one[LINKS_INTACT] += 1.0;
-      if (state == FixConcreteLinks::SOFTENING) one[LINKS_SOFTENING] += 1.0;
-    }
+    for (int k = 0; k < links->npartner[i]; k++) tally_link_state(one, block[k].state);
   }
 }
 
@@ -609,11 +610,7 @@ void PairConcrete::compute(int eflag, int vflag)
       if (evflag)
         ev_tally_xyz(i, j, nlocal, 1, energy, 0.0, -fb.x, -fb.y, -fb.z, -dx.x, -dx.y, -dx.z);
 
-      if (state != FixConcreteLinks::CONTACT) {
-        counts[LINKS_CREATED] += 1.0;
-        counts[state == FixConcreteLinks::BROKEN ? LINKS_BROKEN : LINKS_INTACT] += 1.0;
-        if (state == FixConcreteLinks::SOFTENING) counts[LINKS_SOFTENING] += 1.0;
-      }
+      tally_link_state(counts, state);
 
       if (!advance) {
         kept++;
@@ -654,11 +651,8 @@ void PairConcrete::estimate_critical_timestep()
 {
   const int nlocal = atom->nlocal;
   const int nall = nlocal + atom->nghost;
-  if (atom->nmax > nmax_stiffness) {
-    memory->destroy(stiffness);
-    nmax_stiffness = atom->nmax;
-    memory->create(stiffness, nmax_stiffness, "pair:stiffness");
-  }
+  // needed once per setup only: allocated here, freed at the end
+  memory->create(stiffness, atom->nmax, "pair:stiffness");
   for (int i = 0; i < nall; i++) stiffness[i] = 0.0;
 
   double **x = atom->x;
@@ -703,8 +697,7 @@ void PairConcrete::estimate_critical_timestep()
   double all;
   MPI_Allreduce(&one, &all, 1, MPI_DOUBLE, MPI_MIN, world);
   dt_critical = all < BIG ? all : 0.0;
-  memory->destroy(stiffness);    // needed once per setup only
-  nmax_stiffness = 0;
+  memory->destroy(stiffness);
 
   if (comm->me == 0 && dt_critical > 0.0) {
     const double dt = update->dt;
@@ -887,6 +880,5 @@ void PairConcrete::read_restart_settings(FILE *fp)
 
 double PairConcrete::memory_usage()
 {
-  return Pair::memory_usage() + (double) candidates.capacity() * sizeof(int) +
-      (double) nmax_stiffness * sizeof(double);
+  return Pair::memory_usage() + (double) candidates.capacity() * sizeof(int);
 }

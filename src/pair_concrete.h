@@ -84,8 +84,7 @@ class PairConcrete : public Pair {
   std::vector<int> candidates;
   bigint candidates_built;    // neighbor build they come from (-1: stale)
   int reverse_mode;           // what pack/unpack_reverse_comm carry
-  double *stiffness;          // per atom: sum of link stiffnesses, for dt_critical
-  int nmax_stiffness;
+  double *stiffness;          // per atom: sum of link stiffnesses, during the dt_critical estimate
 
   void allocate();
   void check_coeffs(const Coeffs &, const std::string &where);
