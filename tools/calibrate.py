@@ -22,6 +22,7 @@ through build/lmp; progress is printed as it goes):
 """
 
 import argparse
+import re
 import sys
 import time
 from pathlib import Path
@@ -30,7 +31,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from concretedem.calibration import (corrected_young_modulus, elastic_test_coefficients,  # noqa: E402
                                      fit_macro_micro, ratio_for_poisson)
-from concretedem.uniaxial import Specimen, elastic_moduli, run_uniaxial  # noqa: E402
+from concretedem.concrete_file import read_parameter_file  # noqa: E402
+from concretedem.uniaxial import (Specimen, elastic_moduli, run_uniaxial,  # noqa: E402
+                                  strength_window)
 
 UNBREAKABLE = 1e15    # T and c of the elastic tests (Pa)
 
@@ -79,43 +82,10 @@ def secant_search(measure, target, x0, rel_tol, max_iter, progress, name, known=
     return best[0], best[1], history
 
 
-def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--data", required=True, help="specimen data file (atom_style sphere)")
-    p.add_argument("--length", type=float, required=True, help="specimen height along z (m)")
-    p.add_argument("--radius", type=float, default=0.0,
-                   help="cylinder radius about z (m); 0 for a block, then give --area")
-    p.add_argument("--area", type=float, default=0.0, help="cross-section (m^2) of a block")
-    for name, unit in [("E", "Pa"), ("nu", "-"), ("ft", "Pa"), ("fc", "Pa")]:
-        p.add_argument(f"--{name}", type=float, required=True, help=f"target {name} ({unit})")
-    p.add_argument("--rho", type=float, default=0.0, help="concrete density, for the header")
-    p.add_argument("--gamma", type=float, default=1.5, help="interaction range (1.5)")
-    p.add_argument("--phi-i", type=float, default=30.0)
-    p.add_argument("--phi-c", type=float, default=20.0)
-    p.add_argument("--zeta", type=float, default=3.0)
-    p.add_argument("--ratios", default="0.2,0.5,0.8", help="Ks/Kn of the elastic tests")
-    p.add_argument("--strain-rate", type=float, default=1.0, help="loading rate (1/s)")
-    p.add_argument("--damping", type=float, default=0.7, help="local damping (0.7)")
-    p.add_argument("--tol", type=float, default=0.03, help="relative tolerance on ft, fc")
-    p.add_argument("--iterations", type=int, default=5, help="secant steps per strength")
-    p.add_argument("--nprocs", type=int, default=1, help="MPI ranks per test")
-    p.add_argument("--name", required=True, help="name of the concrete, for the header")
-    p.add_argument("--recipe", default="", help="how the assembly was made (packing command)")
-    p.add_argument("--workdir", default="calibration-work")
-    p.add_argument("--out", required=True, help="parameter file to write")
-    a = p.parse_args(argv)
-
-    import math
-    area = math.pi * a.radius**2 if a.radius > 0 else a.area
-    if area <= 0:
-        p.error("give --radius for a cylinder or --area for a block")
-    spec = Specimen(Path(a.data), a.length, area, a.radius, a.recipe)
-    work = Path(a.workdir)
-    say = Progress()
-    common = dict(gamma=a.gamma, strain_rate=a.strain_rate, damping=a.damping, nprocs=a.nprocs)
-    fixed = {"phi_i": a.phi_i, "phi_c": a.phi_c, "zeta": a.zeta}
-
+def elastic_calibration(a, spec, work, say, common, fixed):
+    """Steps 1 and 2: alpha, beta, chi from elastic tests at the ratios of --ratios, then Ks/Kn
+    (through nu) and the E given to the pair style until the measured E and nu match. Returns
+    the coefficients (E, nu, alpha, beta, chi and the fixed ones) and the header's fit line."""
     # 1. macro-micro coefficients
     K = 1e10
     ratios = [float(r) for r in a.ratios.split(",")]
@@ -164,40 +134,104 @@ def main(argv=None):
     base["nu"] = (1.0 - r_target) / (alpha + r_target)
     base["E"] = E_in
     say(f"step 2: r = Ks/Kn = {r_target:.4f}, E given to the pair style {E_in:.4g}")
+    fit = (f"alpha {alpha:.5g}, beta {beta:.5g}, chi {chi:.5g} (misfit {rms:.2%}) from "
+       f"Ks/Kn = {a.ratios}")
+    return base, fit
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--data", required=True, help="specimen data file (atom_style sphere)")
+    p.add_argument("--length", type=float, required=True, help="specimen height along z (m)")
+    p.add_argument("--radius", type=float, default=0.0,
+                   help="cylinder radius about z (m); 0 for a block, then give --area")
+    p.add_argument("--area", type=float, default=0.0, help="cross-section (m^2) of a block")
+    for name, unit in [("E", "Pa"), ("nu", "-"), ("ft", "Pa"), ("fc", "Pa")]:
+        p.add_argument(f"--{name}", type=float, required=True, help=f"target {name} ({unit})")
+    p.add_argument("--rho", type=float, default=0.0, help="concrete density, for the header")
+    p.add_argument("--gamma", type=float, default=1.5, help="interaction range (1.5)")
+    p.add_argument("--phi-i", type=float, default=30.0)
+    p.add_argument("--phi-c", type=float, default=20.0)
+    p.add_argument("--zeta", type=float, default=3.0)
+    p.add_argument("--ratios", default="0.2,0.5,0.8", help="Ks/Kn of the elastic tests")
+    p.add_argument("--strain-rate", type=float, default=1.0, help="loading rate (1/s)")
+    p.add_argument("--damping", type=float, default=0.7, help="local damping (0.7)")
+    p.add_argument("--tol", type=float, default=0.03, help="relative tolerance on ft, fc")
+    p.add_argument("--iterations", type=int, default=5, help="secant steps per strength")
+    p.add_argument("--nprocs", type=int, default=1, help="MPI ranks per test")
+    p.add_argument("--name", required=True, help="name of the concrete, for the header")
+    p.add_argument("--recipe", default="", help="how the assembly was made (packing command)")
+    p.add_argument("--start", help="a parameter file calibrated on the same assembly and gamma: "
+                   "skip the elastic steps (take its E, nu, alpha, beta, chi) and start the "
+                   "strength searches from its T and phi_i")
+    p.add_argument("--workdir", default="calibration-work")
+    p.add_argument("--out", required=True, help="parameter file to write")
+    a = p.parse_args(argv)
+
+    import math
+    area = math.pi * a.radius**2 if a.radius > 0 else a.area
+    if area <= 0:
+        p.error("give --radius for a cylinder or --area for a block")
+    spec = Specimen(Path(a.data), a.length, area, a.radius, a.recipe)
+    work = Path(a.workdir)
+    say = Progress()
+    common = dict(gamma=a.gamma, strain_rate=a.strain_rate, damping=a.damping, nprocs=a.nprocs)
+    fixed = {"phi_i": a.phi_i, "phi_c": a.phi_c, "zeta": a.zeta}
+
+    if a.start:
+        start = read_parameter_file(a.start)
+        m = re.search(r"use with pair_style concrete gamma ([0-9.e+-]+)",
+                      Path(a.start).read_text())
+        if m and float(m.group(1)) != a.gamma:
+            p.error(f"--start {a.start} belongs to gamma {m.group(1)}, not --gamma {a.gamma}")
+        fixed["phi_i"] = start["phi_i"]
+        base = {k: start[k] for k in ("E", "nu", "alpha", "beta", "chi")}
+        base.update(fixed)
+        m = re.search(r"^# macro-micro fit: (.*)$", Path(a.start).read_text(), re.M)
+        fit = (m.group(1) if m else "not recorded") + f" (taken from {a.start})"
+        say(f"steps 1-2 skipped: E, nu, alpha, beta, chi from {a.start}; T, c, phi_i start "
+            f"from its values")
+    else:
+        base, fit = elastic_calibration(a, spec, work, say, common, fixed)
 
     # 3. strengths: T for ft (with a generous c), then c for fc
+    def beyond(curve):
+        return "" if curve.past_peak() else " (no peak within the test)"
+
     def tension(T, c):
-        strain = 6.0 * a.ft / a.E
         curve = run_uniaxial(spec, dict(base, T=T, c=c), work / f"tension-T{T:.4g}-c{c:.4g}",
-                             mode="tension", max_strain=strain, **common)
+                             mode="tension", **strength_window("tension", a.ft, a.E), **common)
         peak, _ = curve.peak()
-        say.test(f"tension T = {T:.4g}, c = {c:.4g}", f"ft = {peak:.4g}")
+        say.test(f"tension T = {T:.4g}, c = {c:.4g}", f"ft = {peak:.4g}{beyond(curve)}")
         return peak
 
     def compression(T, c):
-        strain = 4.0 * a.fc / a.E
         phi = base["phi_i"]
         curve = run_uniaxial(spec, dict(base, T=T, c=c),
                              work / f"compression-T{T:.4g}-c{c:.4g}-phi{phi:.4g}",
-                             mode="compression", max_strain=strain, **common)
+                             mode="compression", **strength_window("compression", a.fc, a.E),
+                             **common)
         peak, _ = curve.peak()
-        rising = " (no peak within the test)" if curve.stress[-1] >= 0.99 * peak else ""
         say.test(f"compression T = {T:.4g}, c = {c:.4g}, phi_i = {phi:.4g}",
-                 f"fc = {peak:.4g}{rising}")
+                 f"fc = {peak:.4g}{beyond(curve)}")
         return peak
 
     say("step 3: tensile strength")
     c = 4.0 * a.ft
-    T, ft, _ = secant_search(lambda t: tension(t, c), a.ft, 0.7 * a.ft, a.tol, a.iterations, say,
-                             "T")
+    T0 = start["T"] if a.start else 0.7 * a.ft
+    T, ft, _ = secant_search(lambda t: tension(t, c), a.ft, T0, a.tol, a.iterations, say, "T")
     say("step 3: compressive strength")
     # c first, kept at least T / 2; if fc stays above the target there, phi_i takes over
+    # (with --start, from the file's c)
     c_low = 0.5 * T
+    if a.start:
+        c = max(start["c"], c_low)
     f_c = compression(T, c)
     known = [(c, f_c)]
     limit = ""
     if f_c > a.fc * (1 + a.tol):
-        f_low = compression(T, c_low)
+        f_low = compression(T, c_low) if c > c_low * (1 + 1e-6) else f_c
         known.append((c_low, f_low))
         if f_low > a.fc * (1 + a.tol):
             c, fc = c_low, f_low
@@ -207,8 +241,9 @@ def main(argv=None):
                 base["phi_i"] = phi
                 return compression(T, c)
 
-            phi, fc, _ = secant_search(with_phi, a.fc, a.phi_i, a.tol, a.iterations, say, "phi_i",
-                                       known=[(a.phi_i, f_low)], bounds=(0.0, 60.0))
+            phi0 = fixed["phi_i"]
+            phi, fc, _ = secant_search(with_phi, a.fc, phi0, a.tol, a.iterations, say, "phi_i",
+                                       known=[(phi0, f_low)], bounds=(0.0, 60.0))
             base["phi_i"] = phi
             limit = f"c at its lower bound T/2; phi_i lowered to {phi:.3g}"
     if not limit:
@@ -243,15 +278,14 @@ def main(argv=None):
         f"# measured:  E = {E_final:.4g} Pa, nu = {nu_final:.4f}, ft = {ft:.4g} Pa, "
         f"fc = {fc:.4g} Pa",
         *([f"# limit:     {limit}"] if limit else []),
-        f"# macro-micro fit: alpha {alpha:.5g}, beta {beta:.5g}, chi {chi:.5g} "
-        f"(misfit {rms:.2%}) from Ks/Kn = {a.ratios}",
+        f"# macro-micro fit: {fit}",
         "#",
         "# units: SI (Pa), angles in degrees; use with pair_style concrete gamma " + f"{a.gamma}",
-        f"E      {E_in:.6g}",
+        f"E      {base['E']:.6g}",
         f"nu     {base['nu']:.6g}",
-        f"alpha  {alpha:.6g}",
-        f"beta   {beta:.6g}",
-        f"chi    {chi:.6g}",
+        f"alpha  {base['alpha']:.6g}",
+        f"beta   {base['beta']:.6g}",
+        f"chi    {base['chi']:.6g}",
         f"T      {T:.6g}",
         f"c      {c:.6g}",
         f"phi_i  {base['phi_i']:.6g}",

@@ -15,7 +15,8 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from concretedem.concrete_file import read_parameter_file  # noqa: E402
-from concretedem.uniaxial import Specimen, elastic_moduli, run_uniaxial  # noqa: E402
+from concretedem.uniaxial import (Specimen, elastic_moduli, run_uniaxial,  # noqa: E402
+                                  strength_window)
 
 
 def main(argv=None):
@@ -26,8 +27,10 @@ def main(argv=None):
     p.add_argument("--radius", type=float, default=0.0)
     p.add_argument("--area", type=float, default=0.0)
     p.add_argument("--potential", required=True, help="a potentials/*.concrete file")
-    p.add_argument("--gamma", type=float, default=1.5)
-    p.add_argument("--strain-rate", type=float, default=1.0)
+    p.add_argument("--gamma", type=float, default=None,
+                   help="interaction range (default: the file's 'use with ... gamma' line)")
+    p.add_argument("--strain-rate", type=float, default=None,
+                   help="loading rate, 1/s (default: the file's calibration rate, else 1)")
     p.add_argument("--damping", type=float, default=0.7)
     p.add_argument("--rate-halving", action="store_true",
                    help="repeat the strength tests at half the loading rate")
@@ -38,13 +41,21 @@ def main(argv=None):
     area = math.pi * a.radius**2 if a.radius > 0 else a.area
     spec = Specimen(Path(a.data), a.length, area, a.radius)
     values = read_parameter_file(a.potential)
-    # the strain windows of tools/calibrate.py: 6 ft/E in tension, 4 fc/E in compression,
-    # with the targets of the file's header
+    # the strain windows of tools/calibrate.py, with the targets of the file's header
     import re
     header = Path(a.potential).read_text()
-    target = {k: float(v) for k, v in re.findall(r"\b(E|ft|fc) = ([0-9.e+-]+) Pa", header.split("measured:")[0])}
-    eps_t = 6.0 * target["ft"] / target["E"] if {"ft", "E"} <= set(target) else 1e-3
-    eps_c = 4.0 * target["fc"] / target["E"] if {"fc", "E"} <= set(target) else 1e-2
+    target = {k: float(v) for k, v in re.findall(r"\b(E|ft|fc) = ([0-9.e+-]+) Pa",
+                                                 header.split("measured:")[0])}
+    if not {"E", "ft", "fc"} <= set(target):
+        p.error(f"{a.potential}: no 'concrete:' header line with the targets E, ft, fc")
+    if a.gamma is None:
+        m = re.search(r"use with pair_style concrete gamma ([0-9.e+-]+)", header)
+        if not m:
+            p.error(f"{a.potential}: no 'use with pair_style concrete gamma' line; give --gamma")
+        a.gamma = float(m.group(1))
+    if a.strain_rate is None:
+        m = re.search(r"strain rate ([0-9.e+-]+) 1/s", header)
+        a.strain_rate = float(m.group(1)) if m else 1.0
     work = Path(a.workdir)
     common = dict(gamma=a.gamma, damping=a.damping, nprocs=a.nprocs)
 
@@ -52,18 +63,22 @@ def main(argv=None):
                          strain_rate=a.strain_rate, max_strain=1e-4, **common)
     E, nu = elastic_moduli(curve)
     print(f"E  = {E:.4g} Pa, nu = {nu:.4f}", flush=True)
+    print(f"gamma {a.gamma:g}, strain rate {a.strain_rate:g} 1/s", flush=True)
     rates = [a.strain_rate] + ([a.strain_rate / 2] if a.rate_halving else [])
     for rate in rates:
         t = run_uniaxial(spec, values, work / f"tension-{rate:g}", mode="tension",
-                         strain_rate=rate, max_strain=eps_t, **common)
+                         strain_rate=rate, **strength_window("tension", target["ft"],
+                                                             target["E"]), **common)
         ft, at_t = t.peak()
         c = run_uniaxial(spec, values, work / f"compression-{rate:g}", mode="compression",
-                         strain_rate=rate, max_strain=eps_c, **common)
+                         strain_rate=rate, **strength_window("compression", target["fc"],
+                                                             target["E"]), **common)
         fc, at_c = c.peak()
-        rising = c.stress[-1] >= 0.99 * fc
+        late = [name for name, curve in (("tension", t), ("compression", c))
+                if not curve.past_peak()]
         print(f"rate {rate:g} 1/s: ft = {ft:.4g} Pa at strain {at_t:.3g}, fc = {fc:.4g} Pa at "
-              f"strain {at_c:.3g}" + (" (still rising at the end of the test)" if rising else ""),
-              flush=True)
+              f"strain {at_c:.3g}" + (f" (no peak within the {', '.join(late)} test)" if late
+                                      else ""), flush=True)
     return 0
 
 

@@ -71,3 +71,35 @@ def test_parameter_files_read_like_lammps_reads_them(tmp_path):
     bad.write_text("E 30e9\n")
     with pytest.raises(ValueError, match="missing keyword"):
         read_parameter_file(bad)
+
+
+def _curve(strain, stress):
+    from concretedem.uniaxial import Curve
+    n = len(strain)
+    return Curve(strain=np.asarray(strain, float), stress=np.asarray(stress, float),
+                 lateral=np.zeros(n), broken=np.zeros(n))
+
+
+def test_past_peak_needs_a_drop_below_the_fraction_after_the_peak():
+    eps = np.linspace(0.0, 1.0, 101)
+    rising = _curve(eps, 10.0 * eps)
+    assert not rising.past_peak()
+    assert rising.peak() == (10.0, 1.0)
+    # a peak of 5 at 0.5, then down to 4.1 (82 %): not past at 0.8, past at 0.85
+    shape = np.where(eps <= 0.5, 10.0 * eps, 5.0 - 1.8 * (eps - 0.5))
+    hump = _curve(eps, shape)
+    assert hump.peak() == pytest.approx((5.0, 0.5))
+    assert not hump.past_peak()
+    assert hump.past_peak(0.85)
+    # a dip before the peak does not count
+    dip = _curve([0, 1, 2, 3, 4], [0.0, 5.0, 1.0, 8.0, 7.0])
+    assert not dip.past_peak()
+
+
+def test_strength_windows_scale_with_the_target_strain():
+    from concretedem.uniaxial import STOP_FRACTION, strength_window
+    t = strength_window("tension", 4e6, 40e9)
+    c = strength_window("compression", 40e6, 40e9)
+    assert t["max_strain"] == pytest.approx(10 * 1e-4) and t["ramp_strain"] == pytest.approx(6e-5)
+    assert c["max_strain"] == pytest.approx(10 * 1e-3) and c["ramp_strain"] == pytest.approx(4e-4)
+    assert t["stop_fraction"] == c["stop_fraction"] == STOP_FRACTION

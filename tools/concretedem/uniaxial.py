@@ -11,6 +11,8 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[2]
 DECK = ROOT / "examples" / "calibration" / "in.uniaxial"
+# a strength test ends once the stress has fallen below this fraction of its peak
+STOP_FRACTION = 0.8
 COEFFS = ("E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c", "zeta")
 
 
@@ -38,14 +40,33 @@ class Curve:
         k = int(np.argmax(self.stress))
         return float(self.stress[k]), float(self.strain[k])
 
+    def past_peak(self, fraction=None):
+        """True when the stress fell below `fraction` (STOP_FRACTION) of its peak after it."""
+        fraction = STOP_FRACTION if fraction is None else fraction
+        k = int(np.argmax(self.stress))
+        return bool(np.any(self.stress[k:] < fraction * self.stress[k]))
+
+
+def strength_window(mode, strength, E):
+    """Strain window of a strength test for a target strength and E (scale s = strength / E):
+    the platens ramp up over 0.6 s (tension) or 0.4 s (compression), the test runs to at most
+    10 s and stops once the stress has fallen below STOP_FRACTION of its peak."""
+    scale = strength / E
+    ramp = 0.6 if mode == "tension" else 0.4
+    return dict(max_strain=10.0 * scale, ramp_strain=ramp * scale, stop_fraction=STOP_FRACTION)
+
 
 def lammps_executable():
     return os.environ.get("CDEM_LMP", str(ROOT / "build" / "lmp"))
 
 
 def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strain_rate=1.0,
-                 max_strain=1e-4, damping=0.7, nprocs=1, dt_fraction=0.3, timeout=3600):
-    """Runs one test; returns its Curve. coeffs: dict with the ten pair_coeff keywords."""
+                 max_strain=1e-4, damping=0.7, nprocs=1, dt_fraction=0.3, timeout=3600,
+                 ramp_strain=None, stop_fraction=0.0):
+    """Runs one test; returns its Curve. coeffs: dict with the ten pair_coeff keywords.
+    The platens reach the nominal rate after a ramp over ramp_strain (default 0.1 max_strain);
+    with stop_fraction > 0 the test ends, after the ramp, once the stress has fallen below
+    that fraction of its peak (or at max_strain)."""
     missing = [k for k in COEFFS if k not in coeffs]
     if missing:
         raise ValueError(f"run_uniaxial: missing coefficients {missing}")
@@ -54,7 +75,9 @@ def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strai
     variables = {"datafile": Path(specimen.datafile).resolve(), "length": specimen.length,
                  "area": specimen.area, "radius": specimen.radius, "mode": mode,
                  "gamma": gamma, "strain_rate": strain_rate, "max_strain": max_strain,
-                 "lambda": damping, "dt_fraction": dt_fraction, "out": "uniaxial"}
+                 "lambda": damping, "dt_fraction": dt_fraction, "out": "uniaxial",
+                 "ramp_strain": 0.1 * max_strain if ramp_strain is None else ramp_strain,
+                 "stop_fraction": stop_fraction}
     variables.update({k: repr(float(coeffs[k])) for k in COEFFS})
     cmd = [lammps_executable(), "-in", str(DECK), "-log", "log.lammps", "-nocite",
            "-screen", "none"]
