@@ -82,6 +82,38 @@ def secant_search(measure, target, x0, rel_tol, max_iter, progress, name, known=
     return best[0], best[1], history
 
 
+def match_modulus_and_poisson(a, spec, work, say, common, base, r_target, E_in, nu_target):
+    """Step 2: elastic tests, the E given to the pair style scaled by target / measured and
+    Ks/Kn moved by secant steps on the measured nu, until E is within 1 % and nu within 0.01
+    (at most six tests). Returns base with E and nu (the pair style's input) set."""
+    alpha = base["alpha"]
+    # the pair style derives r from the nu it is given: nu_in = (1 - r) / (alpha + r)
+    seen = []    # (r, measured nu)
+    for k in range(6):
+        nu_in = (1.0 - r_target) / (alpha + r_target)
+        coeffs = dict(base, E=E_in, nu=nu_in, T=UNBREAKABLE, c=UNBREAKABLE)
+        curve = run_uniaxial(spec, coeffs, work / f"elastic-check{k}", max_strain=1e-4, **common)
+        E_meas, nu_meas = elastic_moduli(curve)
+        say.test(f"elastic check, E given {E_in:.4g}, Ks/Kn = {r_target:.4f}",
+                 f"E = {E_meas:.4g}, nu = {nu_meas:.4f}")
+        if abs(E_meas - a.E) <= 0.01 * a.E and abs(nu_meas - nu_target) <= 0.01:
+            break
+        E_in = corrected_young_modulus(E_in, a.E, E_meas)
+        # nu(r): a step with the slope of the fitted Eq. 3 first, then secant steps on the
+        # measured values; kept inside (0, 1]
+        seen.append((r_target, nu_meas))
+        slope = -(alpha + 1.0) / (alpha + r_target) ** 2
+        if len(seen) >= 2 and seen[-1][1] != seen[-2][1]:
+            slope = (seen[-1][1] - seen[-2][1]) / (seen[-1][0] - seen[-2][0])
+        r_target = min(1.0, max(1e-3, r_target + (nu_target - nu_meas) / slope))
+    else:
+        say(f"  E and nu did not both converge (1 %, 0.01) in 6 tests (last E = {E_meas:.4g}, "
+            f"nu = {nu_meas:.4f}); the loading may be too fast for a quasi-static measurement")
+    base = dict(base, nu=(1.0 - r_target) / (alpha + r_target), E=E_in)
+    say(f"step 2: r = Ks/Kn = {r_target:.4f}, E given to the pair style {E_in:.4g}")
+    return base
+
+
 def elastic_calibration(a, spec, work, say, common, fixed):
     """Steps 1 and 2: alpha, beta, chi from elastic tests at the ratios of --ratios, then Ks/Kn
     (through nu) and the E given to the pair style until the measured E and nu match. Returns
@@ -108,32 +140,8 @@ def elastic_calibration(a, spec, work, say, common, fixed):
         say(f"  nu = {a.nu} is out of reach (nu < 1/alpha = {1 / alpha:.4f}): using {nu_target:.4f}")
     r_target = ratio_for_poisson(nu_target, alpha)
     base = {"alpha": alpha, "beta": beta, "chi": chi, **fixed}
-    # the pair style derives r from the nu it is given: nu_in = (1 - r) / (alpha + r)
-    E_in = a.E
-    seen = []    # (r, measured nu)
-    for k in range(6):
-        nu_in = (1.0 - r_target) / (alpha + r_target)
-        coeffs = dict(base, E=E_in, nu=nu_in, T=UNBREAKABLE, c=UNBREAKABLE)
-        curve = run_uniaxial(spec, coeffs, work / f"elastic-check{k}", max_strain=1e-4, **common)
-        E_meas, nu_meas = elastic_moduli(curve)
-        say.test(f"elastic check, E given {E_in:.4g}, Ks/Kn = {r_target:.4f}",
-                 f"E = {E_meas:.4g}, nu = {nu_meas:.4f}")
-        if abs(E_meas - a.E) <= 0.01 * a.E and abs(nu_meas - nu_target) <= 0.01:
-            break
-        E_in = corrected_young_modulus(E_in, a.E, E_meas)
-        # nu(r): a step with the slope of the fitted Eq. 3 first, then secant steps on the
-        # measured values; kept inside (0, 1]
-        seen.append((r_target, nu_meas))
-        slope = -(alpha + 1.0) / (alpha + r_target) ** 2
-        if len(seen) >= 2 and seen[-1][1] != seen[-2][1]:
-            slope = (seen[-1][1] - seen[-2][1]) / (seen[-1][0] - seen[-2][0])
-        r_target = min(1.0, max(1e-3, r_target + (nu_target - nu_meas) / slope))
-    else:
-        say(f"  E and nu did not both converge (1 %, 0.01) in 6 tests (last E = {E_meas:.4g}, "
-            f"nu = {nu_meas:.4f}); the loading may be too fast for a quasi-static measurement")
-    base["nu"] = (1.0 - r_target) / (alpha + r_target)
-    base["E"] = E_in
-    say(f"step 2: r = Ks/Kn = {r_target:.4f}, E given to the pair style {E_in:.4g}")
+    base = match_modulus_and_poisson(a, spec, work, say, common, base, r_target, a.E,
+                                     nu_target)
     fit = (f"alpha {alpha:.5g}, beta {beta:.5g}, chi {chi:.5g} (misfit {rms:.2%}) from "
        f"Ks/Kn = {a.ratios}")
     return base, fit
@@ -163,8 +171,9 @@ def main(argv=None):
     p.add_argument("--name", required=True, help="name of the concrete, for the header")
     p.add_argument("--recipe", default="", help="how the assembly was made (packing command)")
     p.add_argument("--start", help="a parameter file calibrated on the same assembly and gamma: "
-                   "skip the elastic steps (take its E, nu, alpha, beta, chi) and start the "
-                   "strength searches from its T and phi_i")
+                   "take its alpha, beta, chi (skip step 1), correct its E and nu by elastic "
+                   "tests at this loading rate, and start the strength searches from its T, c "
+                   "and phi_i")
     p.add_argument("--workdir", default="calibration-work")
     p.add_argument("--out", required=True, help="parameter file to write")
     a = p.parse_args(argv)
@@ -190,8 +199,11 @@ def main(argv=None):
         base.update(fixed)
         m = re.search(r"^# macro-micro fit: (.*)$", Path(a.start).read_text(), re.M)
         fit = (m.group(1) if m else "not recorded") + f" (taken from {a.start})"
-        say(f"steps 1-2 skipped: E, nu, alpha, beta, chi from {a.start}; T, c, phi_i start "
-            f"from its values")
+        say(f"step 1 skipped: alpha, beta, chi from {a.start}; E, nu, T, c, phi_i start from "
+            f"its values")
+        r_start = ratio_for_poisson(start["nu"], start["alpha"])
+        base = match_modulus_and_poisson(a, spec, work, say, common, base, r_start, start["E"],
+                                         min(a.nu, 0.98 / start["alpha"]))
     else:
         base, fit = elastic_calibration(a, spec, work, say, common, fixed)
 

@@ -122,7 +122,8 @@ def test_uniaxial_test_reproduces_the_header(calibrated):
 
 
 def test_start_from_a_file_skips_the_elastic_steps(calibrated):
-    """--start takes E, nu, alpha, beta, chi from a file and searches only the strengths."""
+    """--start takes alpha, beta, chi from a file, checks its E and nu (same rate: unchanged)
+    and searches only the strengths."""
     work, out, _ = calibrated
     again = work / "again.concrete"
     cmd = [sys.executable, str(ROOT / "tools" / "calibrate.py"), "--data", "block.data",
@@ -132,9 +133,13 @@ def test_start_from_a_file_skips_the_elastic_steps(calibrated):
            "--start", str(out), "--out", str(again)]
     proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True, timeout=900)
     assert proc.returncode == 0, proc.stdout[-3000:] + proc.stderr[-3000:]
-    assert "steps 1-2 skipped" in proc.stdout and "elastic r =" not in proc.stdout
+    assert "step 1 skipped" in proc.stdout and "elastic r =" not in proc.stdout
+    assert "elastic check" in proc.stdout
     first, second = read_parameter_file(out), read_parameter_file(again)
-    for key in ("E", "nu", "alpha", "beta", "chi"):
+    for key in ("alpha", "beta", "chi"):
+        assert second[key] == pytest.approx(first[key], rel=1e-5)
+    # the first calibration left E within 1 % at this rate: the check keeps E and nu
+    for key in ("E", "nu"):
         assert second[key] == pytest.approx(first[key], rel=1e-5)
     ft = float(re.search(r"measured:.*ft = ([0-9.e+-]+)", again.read_text()).group(1))
     assert ft == pytest.approx(4e6, rel=0.05)
