@@ -22,7 +22,6 @@ through build/lmp; progress is printed as it goes):
 """
 
 import argparse
-import re
 import sys
 import time
 from pathlib import Path
@@ -31,7 +30,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from concretedem.calibration import (corrected_young_modulus, elastic_test_coefficients,  # noqa: E402
                                      fit_macro_micro, ratio_for_poisson)
-from concretedem.concrete_file import read_parameter_file  # noqa: E402
+from concretedem.concrete_file import read_header, read_parameter_file  # noqa: E402
 from concretedem.uniaxial import (Specimen, elastic_moduli, run_uniaxial,  # noqa: E402
                                   strength_window)
 
@@ -80,6 +79,14 @@ def secant_search(measure, target, x0, rel_tol, max_iter, progress, name, known=
         progress(f"  {name} = {x_next:.4g} -> {f_next:.4g} (target {target:.4g})")
     best = min(history, key=lambda h: abs(h[1] - target))
     return best[0], best[1], history
+
+
+def reachable_poisson(nu, alpha, say):
+    """The target nu, or the closest the assembly can give (nu < 1/alpha), said when so."""
+    if nu < 1.0 / alpha:
+        return nu
+    say(f"  nu = {nu} is out of reach (nu < 1/alpha = {1 / alpha:.4f}): using {0.98 / alpha:.4f}")
+    return 0.98 / alpha
 
 
 def match_modulus_and_poisson(a, spec, work, say, common, base, r_target, E_in, nu_target):
@@ -134,10 +141,7 @@ def elastic_calibration(a, spec, work, say, common, fixed):
     say(f"  alpha = {alpha:.4f}, beta = {beta:.4f}, chi = {chi:.4f} (misfit {rms:.2%})")
 
     # 2. Poisson ratio and stiffness scale
-    nu_target = a.nu
-    if nu_target >= 1.0 / alpha:
-        nu_target = 0.98 / alpha
-        say(f"  nu = {a.nu} is out of reach (nu < 1/alpha = {1 / alpha:.4f}): using {nu_target:.4f}")
+    nu_target = reachable_poisson(a.nu, alpha, say)
     r_target = ratio_for_poisson(nu_target, alpha)
     base = {"alpha": alpha, "beta": beta, "chi": chi, **fixed}
     base = match_modulus_and_poisson(a, spec, work, say, common, base, r_target, a.E,
@@ -189,21 +193,19 @@ def main(argv=None):
     fixed = {"phi_i": a.phi_i, "phi_c": a.phi_c, "zeta": a.zeta}
 
     if a.start:
-        start = read_parameter_file(a.start)
-        m = re.search(r"use with pair_style concrete gamma ([0-9.e+-]+)",
-                      Path(a.start).read_text())
-        if m and float(m.group(1)) != a.gamma:
-            p.error(f"--start {a.start} belongs to gamma {m.group(1)}, not --gamma {a.gamma}")
+        start, header = read_parameter_file(a.start), read_header(a.start)
+        if header["gamma"] is not None and header["gamma"] != a.gamma:
+            p.error(f"--start {a.start} belongs to gamma {header['gamma']:g}, not --gamma "
+                    f"{a.gamma}")
         fixed["phi_i"] = start["phi_i"]
         base = {k: start[k] for k in ("E", "nu", "alpha", "beta", "chi")}
         base.update(fixed)
-        m = re.search(r"^# macro-micro fit: (.*)$", Path(a.start).read_text(), re.M)
-        fit = (m.group(1) if m else "not recorded") + f" (taken from {a.start})"
+        fit = (header["fit"] or "not recorded") + f" (taken from {a.start})"
         say(f"step 1 skipped: alpha, beta, chi from {a.start}; E, nu, T, c, phi_i start from "
             f"its values")
         r_start = ratio_for_poisson(start["nu"], start["alpha"])
         base = match_modulus_and_poisson(a, spec, work, say, common, base, r_start, start["E"],
-                                         min(a.nu, 0.98 / start["alpha"]))
+                                         reachable_poisson(a.nu, start["alpha"], say))
     else:
         base, fit = elastic_calibration(a, spec, work, say, common, fixed)
 

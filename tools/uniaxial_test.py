@@ -14,7 +14,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from concretedem.concrete_file import read_parameter_file  # noqa: E402
+from concretedem.concrete_file import read_header, read_parameter_file  # noqa: E402
 from concretedem.uniaxial import (Specimen, elastic_moduli, run_uniaxial,  # noqa: E402
                                   strength_window)
 
@@ -42,20 +42,16 @@ def main(argv=None):
     spec = Specimen(Path(a.data), a.length, area, a.radius)
     values = read_parameter_file(a.potential)
     # the strain windows of tools/calibrate.py, with the targets of the file's header
-    import re
-    header = Path(a.potential).read_text()
-    target = {k: float(v) for k, v in re.findall(r"\b(E|ft|fc) = ([0-9.e+-]+) Pa",
-                                                 header.split("measured:")[0])}
+    header = read_header(a.potential)
+    target = header["target"]
     if not {"E", "ft", "fc"} <= set(target):
         p.error(f"{a.potential}: no 'concrete:' header line with the targets E, ft, fc")
     if a.gamma is None:
-        m = re.search(r"use with pair_style concrete gamma ([0-9.e+-]+)", header)
-        if not m:
+        if header["gamma"] is None:
             p.error(f"{a.potential}: no 'use with pair_style concrete gamma' line; give --gamma")
-        a.gamma = float(m.group(1))
+        a.gamma = header["gamma"]
     if a.strain_rate is None:
-        m = re.search(r"strain rate ([0-9.e+-]+) 1/s", header)
-        a.strain_rate = float(m.group(1)) if m else 1.0
+        a.strain_rate = header["strain_rate"] or 1.0
     work = Path(a.workdir)
     common = dict(gamma=a.gamma, damping=a.damping, nprocs=a.nprocs)
 

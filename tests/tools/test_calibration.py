@@ -103,3 +103,16 @@ def test_strength_windows_scale_with_the_target_strain():
     assert t["max_strain"] == pytest.approx(10 * 1e-4) and t["ramp_strain"] == pytest.approx(6e-5)
     assert c["max_strain"] == pytest.approx(10 * 1e-3) and c["ramp_strain"] == pytest.approx(4e-4)
     assert t["stop_fraction"] == c["stop_fraction"] == STOP_FRACTION
+
+
+def test_header_of_the_shipped_files():
+    from pathlib import Path
+    from concretedem.concrete_file import read_header
+    root = Path(__file__).resolve().parents[2] / "potentials"
+    h = read_header(root / "spalling-42.concrete")
+    assert h["target"] == {"E": 35e9, "ft": 4e6, "fc": 42e6}
+    assert h["gamma"] == 1.5 and h["strain_rate"] == 0.25
+    assert h["fit"].startswith("alpha 3.4237, beta 4.1593, chi 6.0065")
+    assert read_header(root / "compression-60.concrete")["strain_rate"] == 1.0
+    assert read_header(root / "illustrative.concrete") == {"target": {}, "gamma": None,
+                                                           "strain_rate": None, "fit": None}
