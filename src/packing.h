@@ -769,21 +769,28 @@ class SpherePacker {
     return smin;
   }
 
-  // min D / (shrink (Ra + Rb)) over the pairs of the (valid) Verlet list, at most s_out
-  double exact_inner(double shrink) const
+  // f(i, j, D^2) for each pair of the Verlet list, in list order
+  template <class F> void for_each_listed(F f) const
   {
-    double smin = s_out;
     for (std::size_t i = 0; i < n; ++i) {
       const double *xi = &x[3 * i];
       for (int k = nstart[i]; k < nstart[i + 1]; ++k) {
         const int j = nlist[k];
         const double *xj = &x[3 * j];
         const double dx = xj[0] - xi[0], dy = xj[1] - xi[1], dz = xj[2] - xi[2];
-        const double contact = shrink * (r[i] + r[j]);
-        const double d2 = dx * dx + dy * dy + dz * dz;
-        if (d2 < smin * smin * contact * contact) smin = std::sqrt(d2) / contact;
+        f(i, j, dx * dx + dy * dy + dz * dz);
       }
     }
+  }
+
+  // min D / (shrink (Ra + Rb)) over the pairs of the (valid) Verlet list, at most s_out
+  double exact_inner(double shrink) const
+  {
+    double smin = s_out;
+    for_each_listed([&](std::size_t i, int j, double d2) {
+      const double contact = shrink * (r[i] + r[j]);
+      if (d2 < smin * smin * contact * contact) smin = std::sqrt(d2) / contact;
+    });
     return smin;
   }
 
@@ -792,19 +799,13 @@ class SpherePacker {
   double shrunk_fraction(double shrink, double goal) const
   {
     std::vector<double> f(n, 1.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double *xi = &x[3 * i];
-      for (int k = nstart[i]; k < nstart[i + 1]; ++k) {
-        const int j = nlist[k];
-        const double *xj = &x[3 * j];
-        const double dx = xj[0] - xi[0], dy = xj[1] - xi[1], dz = xj[2] - xi[2];
-        const double ratio = std::sqrt(dx * dx + dy * dy + dz * dz) / (shrink * (r[i] + r[j]));
-        if (ratio < goal) {
-          f[i] = std::min(f[i], ratio / goal);
-          f[j] = std::min(f[j], ratio / goal);
-        }
+    for_each_listed([&](std::size_t i, int j, double d2) {
+      const double ratio = std::sqrt(d2) / (shrink * (r[i] + r[j]));
+      if (ratio < goal) {
+        f[i] = std::min(f[i], ratio / goal);
+        f[j] = std::min(f[j], ratio / goal);
       }
-    }
+    });
     double v = 0.0;
     for (std::size_t i = 0; i < n; ++i) v += packing_detail::sphere_volume(2.0 * f[i] * r[i]);
     return v / region.volume();
