@@ -554,56 +554,29 @@ void PairConcrete::detect_contacts()
   }
 }
 
-/* ---------------------------------------------------------------------- */
+/* ----------------------------------------------------------------------
+   the link loop, compiled for each combination of the flags that stay fixed during a
+   step (tallies, rotations, rate law) so that each variant keeps only its own work
+------------------------------------------------------------------------- */
 
-void PairConcrete::compute(int eflag, int vflag)
+template <int EVFLAG, int ROTATION, int RATE>
+double PairConcrete::eval(const double filter_weight, double *counts)
 {
-  ev_init(eflag, vflag);
-
   double **x = atom->x;
   double **v = atom->v;
   double **f = atom->f;
   double **omega = atom->omega;
   double **torque = atom->torque;
   double *radius = atom->radius;
-  tagint *tag = atom->tag;
   int *type = atom->type;
   const int nlocal = atom->nlocal;
-  const int nall = nlocal + atom->nghost;
-  const bool newton = force->newton_pair;
-  // history does not move during setup: the stored shear force already holds the increment
-  // of the last step, so setup (of a run or after read_restart) reproduces the last forces
+  // history does not move during setup (see compute)
   const bool advance = !update->setupflag;
   const double dt_shear = advance ? update->dt : 0.0;
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
-  const bool rate_on = rate.edot_s > 0.0;
   // orthogonal periodic box without velocity remapping: the nearest image by arithmetic
   // (the force on any image of the partner returns to its owner)
   const bool fast_image = periodic && !domain->triclinic && !domain->deform_vremap;
-  double counts[NCOUNTS] = {0.0};
-  periodicity[0] = domain->xperiodic;
-  periodicity[1] = domain->yperiodic;
-  periodicity[2] = domain->zperiodic;
-  prd[0] = domain->xprd;
-  prd[1] = domain->yprd;
-  prd[2] = domain->zprd;
-  for (int k = 0; k < 3; k++) half_prd[k] = 0.5 * prd[k];
-
-  // with newton off LAMMPS neither clears nor returns forces on ghost atoms
-  if (!newton) {
-    for (int i = nlocal; i < nall; i++) {
-      f[i][0] = f[i][1] = f[i][2] = 0.0;
-      if (rotation) torque[i][0] = torque[i][1] = torque[i][2] = 0.0;
-      if (eflag_atom) eatom[i] = 0.0;
-      if (vflag_atom)
-        for (int m = 0; m < 6; m++) vatom[i][m] = 0.0;
-    }
-  }
-
-  detect_contacts();
-
-  // the strain-rate filter moves with the step; during setup history does not move
-  const double filter_weight = advance ? rate_filter_weight(update->dt, tau) : 0.0;
   const bool rupture_on = shear_rupture, cohesion_rated = rate_cohesion;
   double *energy_damage = links->energy_damage;
   double *energy_friction = links->energy_friction;
@@ -653,7 +626,7 @@ void PairConcrete::compute(int eflag, int vflag)
       // centre line in the ratio of the radii
       Vec3 vt = dv - dot(dv, n) * n;
       double la = 0.0, lb = 0.0;
-      if (rotation) {
+      if (ROTATION) {
         la = D * radius[i] / rsum;
         lb = D - la;
         const Vec3 spin = la * Vec3{omega[i][0], omega[i][1], omega[i][2]} +
@@ -678,7 +651,7 @@ void PairConcrete::compute(int eflag, int vflag)
         st.softening = state == FixConcreteLinks::SOFTENING;
         // the rate law sets the strength until onset; then the branch is frozen (Section 5)
         double dif = 1.0;
-        if (rate_on) {
+        if (RATE) {
           if (!st.softening) {
             edot = filtered_strain_rate(edot, pair_strain_rate(dx, dv), filter_weight);
             dif = rate.dif(edot);
@@ -708,7 +681,7 @@ void PairConcrete::compute(int eflag, int vflag)
             Fs = {0.0, 0.0, 0.0};
           } else {
             Fs = cap_shear(trial, cap, Ks, dissipated_friction);
-            if (evflag) energy = 0.5 * N * u + shear_energy(Fs, Ks);
+            if (EVFLAG) energy = 0.5 * N * u + shear_energy(Fs, Ks);
           }
         }
         if (breaks) state = FixConcreteLinks::BROKEN;
@@ -730,7 +703,7 @@ void PairConcrete::compute(int eflag, int vflag)
           double released;
           Fs = cap_shear(trial, contact_shear_cap(N, tan_phi_c[it][jt]), Ks, released);
           dissipated_friction += released;
-          if (evflag || breaks) energy = 0.5 * N * (D - Dref) + shear_energy(Fs, Ks);
+          if (EVFLAG || breaks) energy = 0.5 * N * (D - Dref) + shear_energy(Fs, Ks);
           contacts += 1.0;
         }
         // a link that broke this step hands over to a contact that may hold energy
@@ -745,7 +718,7 @@ void PairConcrete::compute(int eflag, int vflag)
       f[j][0] += fb.x;
       f[j][1] += fb.y;
       f[j][2] += fb.z;
-      if (rotation) {
+      if (ROTATION) {
         const Vec3 t = cross(n, Fs);
         torque[i][0] -= la * t.x;
         torque[i][1] -= la * t.y;
@@ -755,7 +728,7 @@ void PairConcrete::compute(int eflag, int vflag)
         torque[j][2] -= lb * t.z;
       }
       // tallied as with newton on: the partner's share returns by reverse communication
-      if (evflag)
+      if (EVFLAG)
         ev_tally_xyz(i, j, nlocal, 1, energy, 0.0, -fb.x, -fb.y, -fb.z, -dx.x, -dx.y, -dx.z);
 
       tally_link_state(counts, state);
@@ -774,7 +747,7 @@ void PairConcrete::compute(int eflag, int vflag)
       l.fs[2] = Fs.z;
       if (state != FixConcreteLinks::INTACT)
         l.umax = st.u_max;
-      else if (rate_on)
+      else if (RATE)
         l.edot = edot;
       l.strength = st.strength;
       l.state = state;
@@ -782,6 +755,64 @@ void PairConcrete::compute(int eflag, int vflag)
       kept++;
     }
     links->npartner[i] = kept;
+  }
+  return contacts;
+}
+
+/* ---------------------------------------------------------------------- */
+
+void PairConcrete::compute(int eflag, int vflag)
+{
+  ev_init(eflag, vflag);
+
+  double **f = atom->f;
+  double **torque = atom->torque;
+  const int nlocal = atom->nlocal;
+  const int nall = nlocal + atom->nghost;
+  const bool newton = force->newton_pair;
+  // history does not move during setup: the stored shear force already holds the increment
+  // of the last step, so setup (of a run or after read_restart) reproduces the last forces
+  const bool advance = !update->setupflag;
+  const bool rate_on = rate.edot_s > 0.0;
+  double counts[NCOUNTS] = {0.0};
+  periodicity[0] = domain->xperiodic;
+  periodicity[1] = domain->yperiodic;
+  periodicity[2] = domain->zperiodic;
+  prd[0] = domain->xprd;
+  prd[1] = domain->yprd;
+  prd[2] = domain->zprd;
+  for (int k = 0; k < 3; k++) half_prd[k] = 0.5 * prd[k];
+
+  // with newton off LAMMPS neither clears nor returns forces on ghost atoms
+  if (!newton) {
+    for (int i = nlocal; i < nall; i++) {
+      f[i][0] = f[i][1] = f[i][2] = 0.0;
+      if (rotation) torque[i][0] = torque[i][1] = torque[i][2] = 0.0;
+      if (eflag_atom) eatom[i] = 0.0;
+      if (vflag_atom)
+        for (int m = 0; m < 6; m++) vatom[i][m] = 0.0;
+    }
+  }
+
+  detect_contacts();
+
+  // the strain-rate filter moves with the step; during setup history does not move
+  const double filter_weight = advance ? rate_filter_weight(update->dt, tau) : 0.0;
+  double contacts;
+  if (evflag) {
+    if (rotation)
+      contacts = rate_on ? eval<1, 1, 1>(filter_weight, counts)
+                         : eval<1, 1, 0>(filter_weight, counts);
+    else
+      contacts = rate_on ? eval<1, 0, 1>(filter_weight, counts)
+                         : eval<1, 0, 0>(filter_weight, counts);
+  } else {
+    if (rotation)
+      contacts = rate_on ? eval<0, 1, 1>(filter_weight, counts)
+                         : eval<0, 1, 0>(filter_weight, counts);
+    else
+      contacts = rate_on ? eval<0, 0, 1>(filter_weight, counts)
+                         : eval<0, 0, 0>(filter_weight, counts);
   }
 
   if (!newton) {
@@ -791,8 +822,8 @@ void PairConcrete::compute(int eflag, int vflag)
 
   // counts for "compute pair concrete" (summed over ranks by the compute)
   for (int i = 0; i < nlocal; i++) {
-    counts[ENERGY_DAMAGE] += energy_damage[i];
-    counts[ENERGY_FRICTION] += energy_friction[i];
+    counts[ENERGY_DAMAGE] += links->energy_damage[i];
+    counts[ENERGY_FRICTION] += links->energy_friction[i];
   }
   for (int m = 0; m < NCOUNTS; m++) pvector[m] = counts[m];
   pvector[CONTACTS] = contacts;

@@ -93,6 +93,7 @@ class PairConcrete : public Pair {
   int reverse_mode;           // what pack/unpack_reverse_comm carry
   double *stiffness;          // per atom: sum of link stiffnesses, during the dt_critical estimate
 
+  template <int EVFLAG, int ROTATION, int RATE> double eval(double filter_weight, double *counts);
   void allocate();
   void check_coeffs(const Coeffs &, const std::string &where);
   void set_rate_law();

@@ -180,6 +180,8 @@ def strength_calibration(a, spec, work, say, common, base, start, bounds):
     T0 = start["T"] if start else a.ft / FT_OVER_T
     c0 = start["c"] if start else C_OVER_T * T0
     phi0 = start["phi_i"] if start else a.phi_i
+    if a.start_strengths:
+        T0, c0, phi0 = a.start_strengths
     search = StrengthSearch(ft=a.ft, fc=a.fc, T=T0, c=c0, phi_i=phi0, bounds=bounds, tol=a.tol)
     if (search.c, search.phi_i) != (c0, phi0):
         say(f"  start values moved into the bounds ({bounds.describe()}): c = {search.c:.4g}, "
@@ -227,7 +229,8 @@ def final_checks(a, spec, work, say, common, final, rho):
         c0, _ = long_wave_speeds(a.E, a.nu, rho)
         started = time.time()
         run = run_step_wave(spec.datafile, final, work / "wave", 2.0 * spec.length / c0,
-                            gamma=a.gamma, nprocs=a.nprocs)
+                            gamma=a.gamma, nprocs=a.nprocs, dt_fraction=a.dt_fraction,
+                            shear_rupture=a.shear_rupture)
         speed = run.speed(0.5)
         say.test("step wave", "50 % front " +
                  (f"{speed:.0f} m/s" if speed else "not reached"), started)
@@ -235,6 +238,68 @@ def final_checks(a, spec, work, say, common, final, rho):
 
     (curve, (E, nu)), run = run_parallel([elastic, wave], a.jobs)
     return curve, E, nu, run
+
+
+def spread_checks(a, spec, spread, work, say, common, final):
+    """The final values on other packings of the recipe: E, nu, ft, fc of each (one elastic,
+    one tension and one compression test per packing, --jobs at once). Returns the list of
+    (data file, E, nu, ft, fc), the calibration assembly's first."""
+    def elastic(path, name):
+        def call():
+            started = time.time()
+            curve = run_uniaxial(Specimen(path, spec.length, spec.area, spec.radius),
+                                 dict(final, T=UNBREAKABLE, c=UNBREAKABLE),
+                                 work / f"spread-{name}-elastic", max_strain=1e-4, **common)
+            E, nu = elastic_moduli(curve)
+            say.test(f"{path.name} elastic", f"E = {E:.4g}, nu = {nu:.4f}", started)
+            return E, nu
+        return call
+
+    def strength(path, name, mode):
+        def call():
+            started = time.time()
+            target = a.ft if mode == "tension" else a.fc
+            curve = run_uniaxial(Specimen(path, spec.length, spec.area, spec.radius), final,
+                                 work / f"spread-{name}-{mode}", mode=mode,
+                                 **strength_window(mode, target, a.E), **common)
+            peak, _ = curve.peak()
+            late = "" if curve.past_peak() else " (no peak within the test)"
+            say.test(f"{path.name} {mode}", f"{'ft' if mode == 'tension' else 'fc'} = "
+                     f"{peak:.4g}{late}", started)
+            return peak
+        return call
+
+    say(f"spread: the final values on {len(spread)} other packing(s)")
+    calls = []
+    for m, path in enumerate(spread):
+        name = f"{m + 1}-{path.stem}"
+        calls += [strength(path, name, "compression"), strength(path, name, "tension"),
+                  elastic(path, name)]
+    results = run_parallel(calls, a.jobs)
+    rows = []
+    for m, path in enumerate(spread):
+        fc, ft, (E, nu) = results[3 * m:3 * m + 3]
+        rows.append((path, E, nu, ft, fc))
+    return rows
+
+
+def spread_line(rows):
+    """'E a / b / c GPa (range r %), ...' of the rows of spread_checks, the first being the
+    calibration assembly's."""
+    import numpy as np
+    parts = []
+    for k, (name, scale, unit, fmt) in enumerate([("E", 1e9, "GPa", ".2f"), ("nu", 1, "", ".3f"),
+                                                  ("ft", 1e6, "MPa", ".2f"),
+                                                  ("fc", 1e6, "MPa", ".1f")]):
+        values = np.array([r[k + 1] for r in rows]) / scale
+        values_text = " / ".join(f"{v:{fmt}}" for v in values)
+        if name == "nu":
+            parts.append(f"nu {values_text} (range {values.max() - values.min():.3f})")
+        else:
+            rng = (values.max() - values.min()) / values.mean()
+            std = values.std(ddof=1) / values.mean() if len(values) > 1 else 0.0
+            parts.append(f"{name} {values_text} {unit} (range {rng:.1%}, std {std:.1%})")
+    return "; ".join(parts)
 
 
 def assembly_density(datafile, volume):
@@ -277,6 +342,17 @@ def main(argv=None):
     p.add_argument("--ratios", default="0.2,0.5,0.8", help="Ks/Kn of the elastic tests")
     p.add_argument("--strain-rate", type=float, default=1.0, help="loading rate (1/s)")
     p.add_argument("--damping", type=float, default=0.7, help="local damping")
+    p.add_argument("--dt-fraction", type=float, default=0.3,
+                   help="time step as a fraction of the pair style's critical time step estimate")
+    p.add_argument("--shear-rupture", choices=["no", "yes"], default="no",
+                   help="the pair style's shear_rupture option in every test (recorded in the "
+                   "file's 'use with pair_style' line)")
+    p.add_argument("--start-strengths", metavar="T,c,phi_i",
+                   help="start values of the strength search (Pa, Pa, degrees), moved into the "
+                   "bounds (default: T = ft/1.7, c = 2 T, phi_i = --phi-i)")
+    p.add_argument("--spread", metavar="DATA[,DATA...]",
+                   help="other packings of the same recipe (other seeds): the final values are "
+                   "measured on each (elastic, tension, compression) and the spread is recorded")
     p.add_argument("--tol", type=float, default=0.03, help="relative tolerance of the searches")
     p.add_argument("--iterations", type=int, default=5, help="secant steps per strength")
     p.add_argument("--jobs", type=int, default=2, help="tests run at once")
@@ -305,6 +381,20 @@ def calibrate(p, a):
         bounds = StrengthBounds(phi_min, phi_max, c_max)
     except ValueError:
         p.error(f"--bounds '{a.bounds}': expected phi_i_min,phi_i_max,c_max_over_T")
+    if a.start_strengths:
+        try:
+            a.start_strengths = tuple(float(x) for x in a.start_strengths.split(","))
+            if len(a.start_strengths) != 3 or min(a.start_strengths) <= 0:
+                raise ValueError
+        except ValueError:
+            p.error(f"--start-strengths '{a.start_strengths}': expected three positive numbers "
+                    "T,c,phi_i")
+    if not 0 < a.dt_fraction <= 1:
+        p.error(f"--dt-fraction {a.dt_fraction}: expected a value in (0, 1]")
+    spread = [Path(s) for s in a.spread.split(",")] if a.spread else []
+    for s in spread:
+        if not s.is_file():
+            p.error(f"--spread: no data file {s}")
     preset = LOADINGS[a.loading]
     loading = Loading(a.platen_layer if a.platen_layer is not None else preset.platen_layer,
                       a.lateral or preset.lateral, a.gauge or preset.gauge)
@@ -313,7 +403,7 @@ def calibrate(p, a):
     work = Path(a.workdir)
     say = Progress()
     common = dict(gamma=a.gamma, strain_rate=a.strain_rate, damping=a.damping, nprocs=a.nprocs,
-                  loading=loading)
+                  loading=loading, dt_fraction=a.dt_fraction, shear_rupture=a.shear_rupture)
     fixed = {"phi_i": a.phi_i, "phi_c": a.phi_c, "zeta": a.zeta}
     say(f"test: {loading.describe()}; {a.jobs} test(s) at once")
 
@@ -343,6 +433,13 @@ def calibrate(p, a):
     curve, E_final, nu_final, wave = final_checks(a, spec, work, say, common, final,
                                                   rho if a.wave == "yes" else 0.0)
     say(f"final: E = {E_final:.4g}, nu = {nu_final:.4f}, ft = {ft:.4g}, fc = {fc:.4g}")
+    spread_text = ""
+    if spread:
+        rows = [(spec.datafile, E_final, nu_final, ft, fc)] + \
+            spread_checks(a, spec, spread, work, say, common, final)
+        spread_text = (f"{len(rows)} packings ({', '.join(Path(r[0]).name for r in rows)}): " +
+                       spread_line(rows))
+        say(f"spread: {spread_text}")
     measured = {"E": E_final, "nu": nu_final, "ft": ft, "fc": fc}
     misses = missed_targets(measured, {"E": a.E, "nu": a.nu, "ft": a.ft, "fc": a.fc})
     outside = bounds.violations(T, c, phi)
@@ -373,18 +470,20 @@ def calibrate(p, a):
         f"# test:      platen_layer {loading.platen_layer:g} lateral {loading.lateral} gauge "
         f"{loading.gauge}: {loading.describe()}",
         f"# calibrated by tools/calibrate.py: strain rate {a.strain_rate} 1/s, local damping "
-        f"{a.damping}, {say.count} tests in {elapsed:.0f} s ({a.jobs} at once; test run "
+        f"{a.damping}, time step {a.dt_fraction:g} x critical, {say.count} tests in {elapsed:.0f} s ({a.jobs} at once; test run "
         f"times add up to {say.busy:.0f} s)",
         f"# measured:  E = {E_final:.4g} Pa, nu = {nu_final:.4f}, ft = {ft:.4g} Pa, "
         f"fc = {fc:.4g} Pa",
         f"# wave:      {wave_line}",
+        f"# spread:    {spread_text or 'not measured (no --spread)'}",
         f"# bounds:    {bounds.describe()}: " +
         ("within" if not outside else "OUTSIDE: " + "; ".join(outside)),
         *([f"# limit:     {limit}"] if limit else []),
         *[f"# missed:    {m}" for m in misses],
         f"# macro-micro fit: {fit}",
         "#",
-        "# units: SI (Pa), angles in degrees; use with pair_style concrete gamma " + f"{a.gamma}",
+        "# units: SI (Pa), angles in degrees; use with pair_style concrete gamma " + f"{a.gamma}" +
+        (" shear_rupture yes" if a.shear_rupture == "yes" else ""),
         f"E      {base['E']:.6g}",
         f"nu     {base['nu']:.6g}",
         f"alpha  {base['alpha']:.6g}",

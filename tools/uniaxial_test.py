@@ -26,6 +26,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from concretedem.cli import HelpFormatter  # noqa: E402
+from concretedem.calibration import run_parallel  # noqa: E402
 from concretedem.concrete_file import read_header, read_parameter_file  # noqa: E402
 from concretedem.errors import run_guarded  # noqa: E402
 from concretedem.uniaxial import (HELD_THICK, Loading, Specimen, elastic_moduli,  # noqa: E402
@@ -64,6 +65,14 @@ def main(argv=None):
                    help="the axial strain (default: the file's test)")
     p.add_argument("--wave-speed", action="store_true",
                    help="also the step-wave test (fronts beside sqrt(E/rho) and the P wave)")
+    p.add_argument("--dt-fraction", type=float, default=None,
+                   help="time step as a fraction of the critical estimate (default: the "
+                   "file's calibration value, else 0.3)")
+    p.add_argument("--shear-rupture", choices=["no", "yes"], default=None,
+                   help="the pair style's shear_rupture option (default: the file's 'use with "
+                   "pair_style' line)")
+    p.add_argument("--jobs", type=int, default=1,
+                   help="strength tests run at once (2: one per core)")
     p.add_argument("--nprocs", type=int, default=1, help="MPI ranks per test")
     p.add_argument("--workdir", default="uniaxial-work", help="folder of the test runs")
     a = p.parse_args(argv)
@@ -103,7 +112,12 @@ def run(p, a):
     loading = Loading(a.platen_layer or layer, a.lateral or lateral, a.gauge or gauge)
     print(f"test: {loading.describe()}", flush=True)
     work = Path(a.workdir)
-    common = dict(gamma=a.gamma, damping=a.damping, nprocs=a.nprocs, loading=loading)
+    if a.dt_fraction is None:
+        a.dt_fraction = header["dt_fraction"] or 0.3
+    if a.shear_rupture is None:
+        a.shear_rupture = header["shear_rupture"]
+    common = dict(gamma=a.gamma, damping=a.damping, nprocs=a.nprocs, loading=loading,
+                  dt_fraction=a.dt_fraction, shear_rupture=a.shear_rupture)
 
     print("elastic test ...", flush=True)
     curve = run_uniaxial(spec, dict(values, T=1e15, c=1e15), work / "elastic",
@@ -126,7 +140,8 @@ def run(p, a):
         rho = target.get("rho") or 2500.0
         c0, _ = long_wave_speeds(target["E"], target.get("nu", 0.2), rho)
         run = run_step_wave(spec.datafile, values, work / "wave", 2.0 * spec.length / c0,
-                            gamma=a.gamma, nprocs=a.nprocs)
+                            gamma=a.gamma, nprocs=a.nprocs, dt_fraction=a.dt_fraction,
+                            shear_rupture=a.shear_rupture)
         for line in report(run, target["E"], target.get("nu", 0.2), rho):
             print(f"wave: {line}", flush=True)
     rates = [a.strain_rate] + ([a.strain_rate / 2] if a.rate_halving else [])
@@ -137,16 +152,21 @@ def run(p, a):
             w["ramp_strain"] = min(w["ramp_strain"], 0.1 * a.max_strain)
         return w
 
-    for rate in rates:
-        print(f"tension test at {rate:g} 1/s ...", flush=True)
-        t = run_uniaxial(spec, values, work / f"tension-{rate:g}", mode="tension",
-                         strain_rate=rate, progress=progress_line("tension"),
-                         **window("tension", target["ft"]), **common)
+    def test(mode, rate):
+        def call():
+            print(f"{mode} test at {rate:g} 1/s ...", flush=True)
+            return run_uniaxial(spec, values, work / f"{mode}-{rate:g}", mode=mode,
+                                strain_rate=rate, progress=progress_line(f"{mode} {rate:g} 1/s"),
+                                **window(mode, target["ft" if mode == "tension" else "fc"]),
+                                **common)
+        return call
+
+    # the longest tests first, so that --jobs 2 keeps both cores busy
+    calls = [test(mode, rate) for rate in rates for mode in ("compression", "tension")]
+    curves = run_parallel(calls, a.jobs)
+    for m, rate in enumerate(rates):
+        c, t = curves[2 * m:2 * m + 2]
         ft, at_t = t.peak()
-        print(f"compression test at {rate:g} 1/s ...", flush=True)
-        c = run_uniaxial(spec, values, work / f"compression-{rate:g}", mode="compression",
-                         strain_rate=rate, progress=progress_line("compression"),
-                         **window("compression", target["fc"]), **common)
         fc, at_c = c.peak()
         late = [name for name, curve in (("tension", t), ("compression", c))
                 if not curve.past_peak()]

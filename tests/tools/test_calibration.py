@@ -116,9 +116,38 @@ def test_header_of_the_shipped_files():
     assert read_header(root / "compression-60.concrete")["strain_rate"] == 1.0
     # the 'measured:' line: what the file gives on its assembly
     assert h["measured"] == {"E": 35.0e9, "ft": 3.821e6, "fc": 4.157e7}
-    assert read_header(root / "illustrative.concrete") == {"target": {}, "measured": {},
-                                                           "gamma": None, "strain_rate": None,
-                                                           "fit": None, "loading": None}
+    assert read_header(root / "illustrative.concrete") == {
+        "target": {}, "measured": {}, "gamma": None, "shear_rupture": "no", "strain_rate": None,
+        "dt_fraction": None, "fit": None, "loading": None}
+
+
+def test_header_records_the_pair_option_and_time_step(tmp_path):
+    from concretedem.concrete_file import read_header
+    f = tmp_path / "x.concrete"
+    f.write_text("# calibrated by tools/calibrate.py: strain rate 0.5 1/s, local damping 0.7, "
+                 "time step 0.45 x critical, 12 tests in 100 s\n"
+                 "# units: SI (Pa), angles in degrees; use with pair_style concrete gamma 1.2 "
+                 "shear_rupture yes\nE 1e9\n")
+    h = read_header(f)
+    assert (h["gamma"], h["shear_rupture"], h["dt_fraction"], h["strain_rate"]) == \
+        (1.2, "yes", 0.45, 0.5)
+    f.write_text("# units: SI; use with pair_style concrete gamma 1.5\n")
+    assert read_header(f)["shear_rupture"] == "no" and read_header(f)["dt_fraction"] is None
+
+
+def test_spread_line_gives_the_values_range_and_deviation():
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tools"))
+    from calibrate import spread_line
+    rows = [("a", 30e9, 0.20, 5.0e6, 60e6), ("b", 31e9, 0.21, 5.2e6, 57e6),
+            ("c", 29e9, 0.19, 4.8e6, 63e6)]
+    text = spread_line(rows)
+    # E: range (31 - 29) / 30 = 6.7 %, sample deviation 1/30 = 3.3 %
+    assert "E 30.00 / 31.00 / 29.00 GPa (range 6.7%, std 3.3%)" in text
+    assert "nu 0.200 / 0.210 / 0.190 (range 0.020)" in text
+    assert "ft 5.00 / 5.20 / 4.80 MPa (range 8.0%, std 4.0%)" in text
+    assert "fc 60.0 / 57.0 / 63.0 MPa (range 10.0%, std 5.0%)" in text
 
 
 # ---------------------------------------------------------------------------------------------

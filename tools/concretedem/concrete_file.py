@@ -41,7 +41,9 @@ def read_header(path):
     """What the header of a file written by tools/calibrate.py records: dict with 'target'
     (E, nu, ft, fc and rho of the 'concrete:' line, those present), 'measured' (E, ft, fc of
     the 'measured:' line: what the calibrated file gives on its assembly), 'gamma' (of the 'use
-    with pair_style concrete gamma' line), 'strain_rate' (of the 'calibrated by' line), 'fit'
+    with pair_style concrete gamma' line), 'shear_rupture' (yes when that line ends with
+    shear_rupture yes, else no), 'dt_fraction' (of the 'calibrated by' line, None without),
+    'strain_rate' (of the 'calibrated by' line), 'fit'
     (the text of the 'macro-micro fit:' line) and 'loading' ((platen_layer, lateral, gauge) of
     the 'test:' line); a line that is missing gives None (an empty dict for 'target' and
     'measured')."""
@@ -56,6 +58,7 @@ def read_header(path):
     measured = line(r"^# measured:(.*)$") or ""
     gamma = line(r"use with pair_style concrete gamma ([0-9.e+-]+)")
     rate = line(r"^# calibrated by .*strain rate ([0-9.e+-]+) 1/s")
+    dt_fraction = line(r"^# calibrated by .*time step ([0-9.e+-]+) x critical")
 
     def strengths(text):
         return {k: float(v) for k, v in re.findall(r"\b(E|ft|fc) = ([0-9.e+-]+) Pa", text)}
@@ -67,7 +70,10 @@ def read_header(path):
             target[key] = float(m.group(1).rstrip(","))
     return {"target": target, "measured": strengths(measured),
             "gamma": float(gamma) if gamma else None,
+            "shear_rupture": "yes" if line(r"use with pair_style concrete gamma \S+ "
+                                            r"(shear_rupture yes)") else "no",
             "strain_rate": float(rate) if rate else None,
+            "dt_fraction": float(dt_fraction) if dt_fraction else None,
             "fit": line(r"^# macro-micro fit: (.*)$"),
             "loading": _loading(text)}
 

@@ -169,14 +169,15 @@ def run_lammps(deck, variables, workdir, nprocs=1, timeout=3600, progress=None,
 
 def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strain_rate=1.0,
                  max_strain=1e-4, damping=0.7, nprocs=1, dt_fraction=0.3, timeout=3600,
-                 ramp_strain=None, stop_fraction=0.0, loading=HELD_THICK, progress=None):
+                 ramp_strain=None, stop_fraction=0.0, loading=HELD_THICK, progress=None,
+                 shear_rupture="no"):
     """Runs one test; returns its Curve. coeffs: dict with the ten pair_coeff keywords.
     The platens reach the nominal rate after a ramp over ramp_strain (default 0.1 max_strain);
     with stop_fraction > 0 the test ends, after the ramp, once the stress has fallen below
     that fraction of its peak (or at max_strain). loading: the platens and the gauge
     (Loading; default the test of the shipped files). progress: a function called every 30 s
     while the test runs with the elapsed time, the strain and the stress reached (None before
-    the first output)."""
+    the first output). shear_rupture: the pair style's option (yes | no)."""
     missing = [k for k in COEFFS if k not in coeffs]
     if missing:
         raise ValueError(f"run_uniaxial: missing coefficients {missing}")
@@ -187,7 +188,7 @@ def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strai
                  "gamma": gamma, "strain_rate": strain_rate, "max_strain": max_strain,
                  "lambda": damping, "dt_fraction": dt_fraction, "out": "uniaxial",
                  "ramp_strain": 0.1 * max_strain if ramp_strain is None else ramp_strain,
-                 "stop_fraction": stop_fraction}
+                 "stop_fraction": stop_fraction, "shear_rupture": shear_rupture}
     variables.update({k: repr(float(coeffs[k])) for k in COEFFS})
     variables.update(loading.variables())
     report = None
