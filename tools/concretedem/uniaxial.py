@@ -14,6 +14,7 @@ ROOT = Path(__file__).resolve().parents[2]
 DECK = ROOT / "examples" / "calibration" / "in.uniaxial"
 # a strength test ends once the stress has fallen below this fraction of its peak
 STOP_FRACTION = 0.8
+STOP_ABOVE = 1.5      # a strength test also stops once its stress exceeds this x its target
 COEFFS = ("E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c", "zeta")
 
 
@@ -98,10 +99,13 @@ class Curve:
 def strength_window(mode, strength, E):
     """Strain window of a strength test for a target strength and E (scale s = strength / E):
     the platens ramp up over 0.6 s (tension) or 0.4 s (compression), the test runs to at most
-    10 s and stops once the stress has fallen below STOP_FRACTION of its peak."""
+    10 s and stops once the stress has fallen below STOP_FRACTION of its peak, or once it
+    exceeds STOP_ABOVE x the target (the largest stress is then a lower bound of the
+    strength, and the curve has no peak)."""
     scale = strength / E
     ramp = 0.6 if mode == "tension" else 0.4
-    return dict(max_strain=10.0 * scale, ramp_strain=ramp * scale, stop_fraction=STOP_FRACTION)
+    return dict(max_strain=10.0 * scale, ramp_strain=ramp * scale, stop_fraction=STOP_FRACTION,
+                stop_stress=STOP_ABOVE * strength)
 
 
 def lammps_executable():
@@ -170,11 +174,12 @@ def run_lammps(deck, variables, workdir, nprocs=1, timeout=3600, progress=None,
 def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strain_rate=1.0,
                  max_strain=1e-4, damping=0.7, nprocs=1, dt_fraction=0.3, timeout=3600,
                  ramp_strain=None, stop_fraction=0.0, loading=HELD_THICK, progress=None,
-                 shear_rupture="no"):
+                 shear_rupture="no", stop_stress=0.0):
     """Runs one test; returns its Curve. coeffs: dict with the ten pair_coeff keywords.
     The platens reach the nominal rate after a ramp over ramp_strain (default 0.1 max_strain);
     with stop_fraction > 0 the test ends, after the ramp, once the stress has fallen below
-    that fraction of its peak (or at max_strain). loading: the platens and the gauge
+    that fraction of its peak (or at max_strain); with stop_stress > 0 once the stress exceeds
+    it. loading: the platens and the gauge
     (Loading; default the test of the shipped files). progress: a function called every 30 s
     while the test runs with the elapsed time, the strain and the stress reached (None before
     the first output). shear_rupture: the pair style's option (yes | no)."""
@@ -188,7 +193,8 @@ def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strai
                  "gamma": gamma, "strain_rate": strain_rate, "max_strain": max_strain,
                  "lambda": damping, "dt_fraction": dt_fraction, "out": "uniaxial",
                  "ramp_strain": 0.1 * max_strain if ramp_strain is None else ramp_strain,
-                 "stop_fraction": stop_fraction, "shear_rupture": shear_rupture}
+                 "stop_fraction": stop_fraction, "shear_rupture": shear_rupture,
+                 "stop_stress": stop_stress}
     variables.update({k: repr(float(coeffs[k])) for k in COEFFS})
     variables.update(loading.variables())
     report = None
