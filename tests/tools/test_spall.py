@@ -1,8 +1,9 @@
 """cdem spall and concretedem.spall on synthetic runs with known answers: a 120 mm specimen of
 elements on layers 2 mm apart, two rupture planes (damage bands whose pieces fly apart at
 known velocities), a damage band across which nothing separates, slice stresses with a known
-peak before each rupture. Also the loading (spall_loading), the reader of fix ave/chunk files,
-the shipped tables and the deck's strengths against the parameter file."""
+peak before each rupture. Also the loading (spall_loading: the tables' triangle and the
+virtual input bar's striker pulse and face stress), the reader of fix ave/chunk files, the
+shipped tables and the deck's strengths against the parameter file."""
 
 import re
 import subprocess
@@ -281,6 +282,65 @@ def test_a_velocity_driven_face_sees_the_returning_tension_doubled():
     assert t_face == pytest.approx(back + s, abs=0.1e-6)
     x, t_spall = sl.elastic_rupture_1d(p, tau_r, tau_d, sigma_f, L, c0)
     assert t_face < t_spall
+
+
+E_BAR, RHO_BAR = 72e9, 2800.0      # the aluminium alloy bar of in.spall's driver bar
+
+
+def test_striker_pulse_amplitude_width_and_the_striker_momentum():
+    V0, LP, TR = 7.5, 0.2, 60e-6
+    c_b = sl.wave_speed(E_BAR, RHO_BAR)
+    T = 2 * LP / c_b
+    t = np.linspace(-10e-6, T + TR + 10e-6, 200001)
+    s = sl.striker_pulse(t, V0, LP, TR, E_BAR, RHO_BAR)
+    s0 = 0.5 * RHO_BAR * c_b * V0
+    assert s.max() == pytest.approx(s0, rel=1e-12)
+    assert sl.striker_pulse([0.5 * TR, T + 0.5 * TR], V0, LP, TR, E_BAR, RHO_BAR) == \
+        pytest.approx([0.5 * s0, 0.5 * s0])          # half-amplitude width 2 LP / c_b
+    assert s[0] == 0.0 and s[-1] == 0.0
+    # impulse per area rho_b LP V0: the striker's momentum (trapezoid rule)
+    impulse = RHO_BAR * LP * V0
+    assert np.sum(0.5 * (s[1:] + s[:-1]) * np.diff(t)) == pytest.approx(impulse, rel=1e-6)
+    rect = sl.striker_pulse(t, V0, LP, 0.0, E_BAR, RHO_BAR)
+    assert np.sum(0.5 * (rect[1:] + rect[:-1]) * np.diff(t)) == pytest.approx(impulse,
+                                                                               rel=1e-3)
+
+
+def test_bar_face_stress_between_the_rigid_and_the_matched_face():
+    E, rho, L = 35e9, 2350.0, 0.12
+    c0, z_c = sl.wave_speed(E, rho), sl.impedance(E, rho)
+    assert z_c == pytest.approx(rho * c0)
+    t = np.linspace(0, 400e-6, 4001)
+    p, tau_r, tau_d = 43e6, 62e-6, 76e-6
+    tri = lambda s: sl.triangle(s, p, tau_r, tau_d)             # noqa: E731
+    # a bar far stiffer than the specimen, carrying the stress that imposes the face velocity
+    # tri / z_c, is the velocity-driven face of the tables
+    z_rigid = 1e6 * z_c
+    assert np.allclose(sl.bar_face_stress_1d(t, lambda s: z_rigid / (2 * z_c) * tri(s), z_c,
+                                             z_rigid, L, c0),
+                       sl.driven_face_stress_1d(t, p, tau_r, tau_d, L, c0), atol=1e-4 * p)
+    # a bar of the specimen's impedance passes the incident stress on and absorbs what comes
+    # back: the face sees the pulse less its first return only
+    assert np.allclose(sl.bar_face_stress_1d(t, tri, z_c, z_c, L, c0),
+                       tri(t) - tri(t - 2 * L / c0))
+    # in.spall's bar: the transmitted stress and the first return by hand
+    z_b = sl.impedance(E_BAR, RHO_BAR)
+    gain = 2 * z_c / (z_c + z_b)
+    assert sl.bar_transmission(z_c, z_b) == pytest.approx(gain)
+    assert 0.77 < gain < 0.79
+    pulse = lambda s: sl.striker_pulse(s, 7.5, 0.2, 60e-6, E_BAR, RHO_BAR)   # noqa: E731
+    face = sl.bar_face_stress_1d(t, pulse, z_c, z_b, L, c0)
+    back = t < 2 * L / c0
+    assert np.allclose(face[back], gain * pulse(t[back]))
+    first = (t >= 2 * L / c0) & (t < 4 * L / c0)
+    assert np.allclose(face[first], gain * (pulse(t[first]) - 2 * z_b / (z_b + z_c)
+                                            * pulse(t[first] - 2 * L / c0)))
+
+
+def test_pulse_rupture_1d_is_elastic_rupture_1d_for_the_triangle():
+    args = (43e6, 62e-6, 76e-6)
+    assert sl.pulse_rupture_1d(lambda s: sl.triangle(s, *args), 138e-6, 19.2e6, 0.12,
+                               3859.0) == sl.elastic_rupture_1d(*args, 19.2e6, 0.12, 3859.0)
 
 
 def test_shipped_tables_are_those_make_tables_writes(tmp_path):

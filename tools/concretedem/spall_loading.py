@@ -33,6 +33,17 @@ again, so that the face sees sigma(0, t) = f(t) - 2 f(t - 2L/C0) + 2 f(t - 4L/C0
 free face: in the 120 mm specimen, with the BE16 triangle, it reaches 19.2 MPa about 94 us
 after impact, before the 110 us of the rupture at x_s. A bar of finite impedance at the face
 (the virtual input bar) reflects only part of it.
+
+The virtual input bar (fix platen ... bar input striker V0 LP rise TR) replaces the table: a
+striker of the bar's material and diameter hits a semi-infinite elastic bar at V0 and sends
+the incident stress sigma_i(t) of striker_pulse() (amplitude rho_b c_b V0 / 2, half-amplitude
+width 2 LP / c_b, half-cosine ramps of width TR) towards the face. With the impedances per
+unit area Z_b = rho_b c_b of the bar and Z_c = rho C0 of the concrete (equal cross-sections),
+the face passes on the transmitted stress 2 Z_c / (Z_c + Z_b) sigma_i(t) into the specimen
+(bar_transmission), and a wave coming back from the specimen reflects at the face with the
+factor R = (Z_b - Z_c) / (Z_b + Z_c), so that the face sees bar_face_stress_1d: g(t) +
+(1 + R) sum_k (-1)^k R^(k-1) g(t - 2 k L / C0), g the transmitted pulse. A rigid face (Z_b
+much larger than Z_c, R -> 1, at the same face velocity) gives driven_face_stress_1d back.
 """
 
 import numpy as np
@@ -87,11 +98,18 @@ def elastic_rupture_1d(p, tau_r, tau_d, sigma_f, length, c0, nx=2001, nt=4001):
     (x, t) of the first time the tension reaches sigma_f on a grid of nx positions and nt
     times, or (None, None) if it never does.
     """
+    return pulse_rupture_1d(lambda t: triangle(t, p, tau_r, tau_d), tau_r + tau_d, sigma_f,
+                            length, c0, nx, nt)
+
+
+def pulse_rupture_1d(pulse, duration, sigma_f, length, c0, nx=2001, nt=4001):
+    """elastic_rupture_1d for any pulse entering the face: pulse(t) the stress (compression
+    positive, a function of numpy arrays, zero after `duration`). Returns (x, t) or (None,
+    None)."""
     x = np.linspace(0.0, length, nx)
-    t = np.linspace(0.0, 2.0 * length / c0 + tau_r + tau_d, nt)
+    t = np.linspace(0.0, 2.0 * length / c0 + duration, nt)
     tt, xx = np.meshgrid(t, x, indexing="ij")
-    tension = (triangle(tt - (length + xx) / c0, p, tau_r, tau_d)
-               - triangle(tt - (length - xx) / c0, p, tau_r, tau_d))
+    tension = pulse(tt - (length + xx) / c0) - pulse(tt - (length - xx) / c0)
     reached = tension >= sigma_f
     rows = np.flatnonzero(reached.any(axis=1))
     if rows.size == 0:
@@ -130,3 +148,47 @@ def velocity_table(p, tau_r, tau_d, rho, c0, rows_per_us=1.0, tail=10e-6):
     t = np.union1d(grid, [tau_r, end, end + tail])
     t = t[np.concatenate(([True], np.diff(t) > 1e-3 * step))]   # no near-duplicate rows
     return t, face_velocity(triangle(t, p, tau_r, tau_d), rho, c0)
+
+
+# ------------------------------------------------------------------------- the virtual input bar
+
+def impedance(E, rho):
+    """rho c = sqrt(E rho), Pa s/m: the impedance per unit area of a bar (Z / A)."""
+    return float(np.sqrt(E * rho))
+
+
+def striker_pulse(t, V0, LP, TR, E_b, rho_b):
+    """The incident stress (Pa, compression positive) of fix platen's `bar input striker V0 LP
+    rise TR` at the face, t after its foot arrived: amplitude rho_b c_b V0 / 2, a half-cosine
+    rise over [0, TR], the plateau until 2 LP / c_b and the mirrored fall over the next TR."""
+    t = np.asarray(t, dtype=float)
+    c_b = wave_speed(E_b, rho_b)
+    s0, T = 0.5 * rho_b * c_b * V0, 2.0 * LP / c_b
+    if TR <= 0:
+        return np.where((t >= 0) & (t < T), s0, 0.0)
+    up = np.clip(t / TR, 0.0, 1.0)
+    down = np.clip((t - T) / TR, 0.0, 1.0)
+    return s0 * 0.5 * (np.cos(np.pi * down) - np.cos(np.pi * up))
+
+
+def bar_transmission(z_c, z_b):
+    """2 Z_c / (Z_c + Z_b): the stress the face passes from an incident wave in a bar of
+    impedance z_b into a specimen of impedance z_c (equal cross-sections)."""
+    return 2.0 * z_c / (z_c + z_b)
+
+
+def bar_face_stress_1d(t, incident, z_c, z_b, length, c0, reflections=20):
+    """Axial stress (compression positive) at the face between a semi-infinite input bar of
+    impedance z_b carrying incident(t) and a rod of impedance z_c, length L and wave speed C0
+    with a free far end (1D elastic, equal cross-sections): the transmitted pulse g = 2 z_c /
+    (z_c + z_b) incident plus the returns, each 2 L / C0 later, of sign alternating, passed on
+    by the face with 1 + R and reflected with R = (z_b - z_c) / (z_b + z_c). A bar far stiffer
+    than the rod (z_b >> z_c, R -> 1) carrying z_b / (2 z_c) times a pulse f imposes the face
+    velocity f / z_c: the velocity-driven face of driven_face_stress_1d."""
+    t = np.asarray(t, dtype=float)
+    gain, R = bar_transmission(z_c, z_b), (z_b - z_c) / (z_b + z_c)
+    sigma = gain * incident(t)
+    for k in range(1, reflections + 1):
+        sigma = sigma + (1.0 + R) * (-1) ** k * R ** (k - 1) * gain * incident(
+            t - 2.0 * k * length / c0)
+    return sigma
