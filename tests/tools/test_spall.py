@@ -117,12 +117,14 @@ def write_chunk(path):
                          f" 1e-5 0\n")
 
 
-def write_log(path, test="BE12", model="rate"):
+def write_log(path, test="BE12", model="rate", driver=None):
     rows = "\n".join(f"{s} {s * DT!r} 1000 {1000 - min(s, 100)} {min(s, 100)}"
                      for s in CHUNK_STEPS)
     rate = " rate hentz tau auto" if model == "rate" else ""
+    # without a driver the log of the deck before it had the bar
+    drive = f"spalling driver {driver}: striker V0 = 15 m/s\n" if driver else ""
     path.write_text(f"LAMMPS (4 Feb 2025)\nspalling {test}, model {model}: local T = "
-                    f"2.23655e+06 Pa{rate}\n"
+                    f"2.23655e+06 Pa{rate}\n{drive}"
                     f"   Step          Time        c_links[1]     c_links[2]     c_links[3]\n"
                     f"{rows}\nLoop time of 12.5 on 2 procs for 150 steps with 240 atoms\n")
 
@@ -168,7 +170,7 @@ def test_two_planes_their_distance_time_stress_and_ejection_velocity(run):
     assert not r["crushed"]
     assert r["links_created"] == 1000 and r["broken_final"] == 100
     assert r["settings"] == {"test": "BE12", "model": "rate", "T": 2.23655e6,
-                             "rate": "rate hentz tau auto"}
+                             "rate": "rate hentz tau auto", "driver": "table"}
     assert r["cost"] == (12.5, 2, 150)
 
 
@@ -222,6 +224,18 @@ def test_table_beside_the_references(run, tmp_path):
     assert float(first["exp_Z_c"]) == EXPERIMENTS["BE12"]["Z_c"][0]
     assert float(first["sim_V_e"]) == SIMULATIONS[("BE12", "rate")]["V_e"][0]
     assert len(lines) == 3                           # one row per plane
+    assert first["driver"] == "table"
+
+
+def test_the_driver_line_names_the_driver_in_the_tables(run, tmp_path):
+    write_log(Path(f"{run}.log"), driver="bar")
+    r = analyse(run)
+    assert r["settings"]["driver"] == "bar" and r["settings"]["test"] == "BE12"
+    spall.write_tables([("BE12-rate-bar", r)], tmp_path / "t.csv", tmp_path / "t.md")
+    header, _, row = (tmp_path / "t.md").read_text().splitlines()[:3]
+    assert dict(zip(header.split(" | "), row.split(" | ")))["driver"] == "bar"
+    lines = (tmp_path / "t.csv").read_text().splitlines()
+    assert dict(zip(lines[0].split(","), lines[1].split(",")))["driver"] == "bar"
 
 
 # --------------------------------------------------------------------------------- the reader

@@ -58,14 +58,17 @@ DAMAGED_AT = 0.1            # damage of an element that counts it as damaged
 # ----------------------------------------------------------------------------- the run's files
 
 def run_settings(log_text):
-    """(test, model, rate) from the line in.spall prints: 'spalling BE16, model rate: local T
-    = ... Pa rate hentz tau auto' (rate is '' without a rate law); None if absent."""
+    """(test, model, rate, driver) from the lines in.spall prints: 'spalling BE16, model rate:
+    local T = ... Pa rate hentz tau auto' (rate is '' without a rate law) and 'spalling driver
+    bar: ...' (table or bar; table when the line is absent, as in the logs of the deck before
+    it had the bar); None without the first line."""
     m = re.search(r"^spalling (\w+), model (\w+): local T = ([0-9.e+-]+) Pa ?(.*)$", log_text,
                   re.M)
     if not m:
         return None
+    driver = re.search(r"^spalling driver (\w+):", log_text, re.M)
     return {"test": m.group(1), "model": m.group(2), "T": float(m.group(3)),
-            "rate": m.group(4).strip()}
+            "rate": m.group(4).strip(), "driver": driver.group(1) if driver else "table"}
 
 
 def run_cost(log_text):
@@ -322,6 +325,7 @@ def _join(values, scale=1.0, fmt="{:.3g}"):
 TABLE_COLUMNS = (
     # key, header of the Markdown table
     ("run", "run"), ("test", "test"), ("model", "model"), ("rate", "rate law"),
+    ("driver", "driver"),
     ("ranks", "ranks"), ("wall", "wall time (s)"), ("steps", "steps"),
     ("t_end", "t end (ms)"),
     ("bands", "damage bands Z_c (mm)"), ("planes", "planes"), ("Z_c", "Z_c (mm)"),
@@ -344,6 +348,7 @@ def table_row(name, result):
     planes = result["planes"]
     row = {
         "run": name, "test": test, "model": model, "rate": s.get("rate") or "none",
+        "driver": s.get("driver", "?"),
         "ranks": str(cost[1]) if cost else "-", "wall": f"{cost[0]:.0f}" if cost else "-",
         "steps": str(cost[2]) if cost else "-",
         "t_end": f"{result['snapshot_time'] * 1e3:.3g}",
@@ -378,6 +383,7 @@ def csv_rows(name, result):
     exp, sim = reference(test, model)
     cost = result["cost"] or ("", "", "")
     base = {"run": name, "test": test, "model": model, "rate": s.get("rate", ""),
+            "driver": s.get("driver", ""),
             "ranks": cost[1], "wall_s": cost[0], "steps": cost[2],
             "t_end_s": result["snapshot_time"],
             "bands_Z_c": ";".join(repr(result["length"] - c["z"]) for c in result["candidates"]),

@@ -1,19 +1,21 @@
 """Spalling runs: rupture planes, Z_c, homogenized stress, ejection velocity (PNG, CSV, MD).
 
 For each run PREFIX of examples/spalling/in.spall (its files PREFIX.log, PREFIX.dump and
-PREFIX.chunk) the rupture planes and their distance Z_c from the free end, the time of
-rupture, the homogenized axial stress of the plane's slice just before rupture, the ejection
-velocity V_e of the fragments and sigma_td = rho C0 V_e (Eq. 9), the damaged fraction and
-whether the specimen is crushed; the criterion is in concretedem/spall.py's docstring and
-doc/tools.md. Figures per run: PREFIX-spall-map.png (damage and axial velocity on an axial cut
-of the last snapshot, Figs. 11, 14, 15 of the paper), PREFIX-spall-profile.png (damage and
-velocity along the axis, the planes), PREFIX-spall-history.png (broken links, homogenized
-stress at the planes, fragment velocities versus time, Figs. 12, 13). With --table NAME the
-results of all runs, beside Table 1 (experiments) and Table 2 (the paper's simulations), go
-to NAME.csv and NAME.md.
+PREFIX.chunk; either driver of the face, the velocity table or the virtual input bar) the
+rupture planes and their distance Z_c from the free end, the time of rupture, the
+homogenized axial stress of the plane's slice just before rupture, the ejection velocity V_e
+of the fragments and sigma_td = rho C0 V_e (Eq. 9), the damaged fraction and whether the
+specimen is crushed; the criterion is in concretedem/spall.py's docstring and doc/tools.md.
+Figures per run: PREFIX-spall-map.png (damage and axial velocity on an axial cut of the last
+snapshot, Figs. 11, 14, 15 of the paper), PREFIX-spall-profile.png (damage and velocity along
+the axis, the planes), PREFIX-spall-history.png (broken links, homogenized stress at the
+planes, fragment velocities versus time, Figs. 12, 13). With --table NAME the results of all
+runs (with their driver), beside Table 1 (experiments) and Table 2 (the paper's simulations),
+go to NAME.csv and NAME.md.
 
     cdem spall BE16-rate
     cdem spall BE16-rate BE16-static BE12-rate --table results
+    cdem spall BE16-rate BE16-rate-bar --table results
     cdem spall BE16-rate --c0 3840 --damage-threshold 0.3 --velocity-jump 1.0
 """
 
@@ -74,7 +76,8 @@ def summary(name, r):
     s = r["settings"] or {}
     cost = r["cost"]
     lines = [f"{name}: test {s.get('test', '?')}, model {s.get('model', '?')}, "
-             f"{s.get('rate') or 'no rate law'}; dt {r['timestep']:.4g} s, last snapshot "
+             f"{s.get('rate') or 'no rate law'}, driver {s.get('driver', '?')}; dt "
+             f"{r['timestep']:.4g} s, last snapshot "
              f"{r['snapshot_time'] * 1e3:.4g} ms"
              + (f", {cost[2]} steps in {cost[0]:.0f} s on {cost[1]} rank(s)" if cost else "")]
     lines.append(f"  links: {r['links_created']} created, {r['broken_final']} broken "
@@ -167,7 +170,8 @@ def draw(name, frames, chunk, r, outdir):
     radius = cols["radius"] if "radius" in cols else 0.5 * cols["diameter"]
     t_ms = r["snapshot_time"] * 1e3
     s = r["settings"] or {}
-    run_title = f"{name} ({s.get('test', '?')}, {s.get('model', '?')})"
+    run_title = (f"{name} ({s.get('test', '?')}, {s.get('model', '?')}, driver "
+                 f"{s.get('driver', '?')})")
 
     # the axial cut: damage at the initial positions (as Fig. 11), axial velocity at the
     # current ones (as Figs. 14, 15: the fragments apart)
