@@ -2,7 +2,9 @@
 specimen, nothing broken yet), on 1 and 2 ranks: the deck runs as shipped, the platen drives
 the face at the table's velocity and the specimen answers with the stress of Eq. 9, the slice
 averages agree between decompositions, the strong model's T is the scaled one, and cdem spall
-reads the outputs."""
+reads the outputs. With the virtual input bar (driver bar, 80 us) the face's stress is that of
+1D elastic waves between bar and specimen until the first reflection comes back; an unknown
+driver stops the deck with a message."""
 
 import re
 import shutil
@@ -14,8 +16,9 @@ import numpy as np
 import pytest
 
 from concretedem.lammpsio import read_ave_chunk, read_thermo
-from concretedem.spall_reference import CONCRETE
-from lmprun import run_deck
+from concretedem import spall_loading as sl
+from concretedem.spall_reference import CONCRETE, EXPERIMENTS, SPECIMEN
+from lmprun import LammpsError, run_deck
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "examples" / "spalling"
@@ -42,7 +45,8 @@ def spall_run(work, nprocs, model, out=None, tend=TEND, **extra):
 
 
 def test_the_platen_drives_the_face_at_eq9_on_1_and_2_ranks(work):
-    spall_run(work, 1, "rate", "serial")
+    log = spall_run(work, 1, "rate", "serial")
+    assert "spalling driver table: face velocity of BE16.table" in log     # the default
     spall_run(work, 2, "rate", "parallel")
     area = np.pi * 0.02 ** 2
     c0 = np.sqrt(CONCRETE["E"] / CONCRETE["rho"])
@@ -82,3 +86,75 @@ def test_rate_law_with_the_instantaneous_strain_rate(work):
     log = spall_run(work, 1, "rate", tend=1e-6, tau=0)
     assert "model rate: local T = 2.23655e+06 Pa rate hentz tau 0" in log
     assert (work / "BE16-rate-tau0.chunk").is_file()     # the default name says tau
+
+
+def deck_default(name):
+    """The default of an `index` variable of in.spall (a number)."""
+    deck = (EXAMPLE / "in.spall").read_text()
+    return float(re.search(rf"^variable\s+{name} index (\S+)$", deck, re.M).group(1))
+
+
+def test_the_virtual_input_bar_gives_the_face_the_stress_of_1d_waves(work):
+    # the deck's bar and striker, the rise shortened to 20 us (-var TR) so that the face's
+    # stress has a plateau before the wave reflected at the free face returns (2 L / C0)
+    rise, tend = 20e-6, 80e-6
+    log = spall_run(work, 1, "rate", tend=tend, chunk_dt=1e-6, dump_dt=4e-5, driver="bar",
+                    TR=rise)
+    assert "spalling driver bar: striker V0 = 7.5 m/s" in log            # Table 1's V0
+    E_b, rho_b, d_b, LP = (deck_default(k) for k in ("bar_E", "bar_rho", "bar_diameter", "LP"))
+    assert d_b == SPECIMEN["diameter"]          # equal sections: forces / area are stresses
+    run = [r for r in read_thermo(work / "BE16-rate-bar.log") if "f_load[8]" in r][-1]
+    t = run["Time"]
+    assert t[-1] == pytest.approx(tend, rel=0.02)
+    V0 = EXPERIMENTS["BE16"]["V0"]
+    incident = lambda s: sl.striker_pulse(s, V0, LP, rise, E_b, rho_b)      # noqa: E731
+    s0 = 0.5 * rho_b * sl.wave_speed(E_b, rho_b) * V0
+    # the bar's incident stress at the face is the striker's pulse
+    assert np.allclose(run["f_load[8]"], incident(t), rtol=1e-6, atol=1e-6 * s0)
+    # the face's stress (loading along +z: F_in = -f_load[1]) against the 1D closed form:
+    # the transmitted 2 Z_c / (Z_c + Z_b) sigma_i, then the returns from the free face
+    area = np.pi * (0.5 * d_b) ** 2
+    face = -run["f_load[1]"] / area
+    E, rho = CONCRETE["E"], CONCRETE["rho"]
+    z_c, z_b, c0 = sl.impedance(E, rho), sl.impedance(E_b, rho_b), sl.wave_speed(E, rho)
+    closed = sl.bar_face_stress_1d(t, incident, z_c, z_b, SPECIMEN["length"], c0)
+    plateau = sl.bar_transmission(z_c, z_b) * s0
+    assert plateau == pytest.approx(41.5e6, rel=1e-3)                      # README.md
+    back = 2 * SPECIMEN["length"] / c0
+    # On the plateau, before anything returns: the discrete assembly answers a face velocity
+    # v with (0.85 to 1.05) rho C0 v (the table test above), and the face's stress depends on
+    # the specimen's impedance with the weight Z_b / (Z_b + Z_c) = 0.61: within -9 to +3 %,
+    # so 10 %.
+    on = (t >= rise + 2e-6) & (t <= back - 2e-6)
+    assert on.sum() > 30
+    ratio = face[on] / closed[on]
+    assert np.all((ratio > 0.90) & (ratio < 1.05)), (ratio.min(), ratio.max())
+    # The arrival times: half the plateau on the rise (the closed form: rise / 2, the face
+    # answers within the step), and half the plateau again once the tension reflected at the
+    # free face is back (the closed form: 2 L / C0 + 8.8 us, with the C0 of the tables). The
+    # assembly's step front crossed the specimen at 3,943 / 3,840 / 3,736 m/s timed at 10 /
+    # 25 / 50 % of the step (README.md), a round trip up to 2 us longer at mid-amplitude, and
+    # dispersion spreads the returning front: -1 to +4 us (measured +2.1 us).
+    def first_below_half(values, after):
+        k = np.flatnonzero((t > after) & (values < 0.5 * plateau))[0]
+        return t[k]
+
+    def first_above_half(values):
+        return t[np.flatnonzero(values >= 0.5 * plateau)[0]]
+
+    assert first_above_half(face) == pytest.approx(first_above_half(closed), abs=1.5e-6)
+    t_back = first_below_half(closed, rise)
+    assert back < t_back < tend
+    assert t_back - 1e-6 < first_below_half(face, rise) < t_back + 4e-6
+    # cdem spall reads the run by its default name and names the driver
+    proc = subprocess.run([sys.executable, str(ROOT / "tools" / "cdem"), "spall",
+                           str(work / "BE16-rate-bar"), "--no-figures"],
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "test BE16, model rate, rate hentz tau auto, driver bar" in proc.stdout
+
+
+def test_an_unknown_driver_stops_the_deck_with_a_message(work):
+    with pytest.raises(LammpsError) as err:
+        spall_run(work, 1, "rate", tend=1e-6, driver="hammer")
+    assert "driver must be table or bar, not hammer" in err.value.log
