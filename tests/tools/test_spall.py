@@ -351,6 +351,29 @@ def test_bar_face_stress_between_the_rigid_and_the_matched_face():
                                             * pulse(t[first] - 2 * L / c0)))
 
 
+def test_where_the_bar_driven_specimen_breaks_first_in_1d():
+    E, rho, L, sigma_f = 35e9, 2350.0, 0.12, 19.2e6
+    c0, z_c = sl.wave_speed(E, rho), sl.impedance(E, rho)
+    p, tau_r, tau_d = 43e6, 62e-6, 76e-6
+    # a rigid face imposing the table's velocity: the face (x = L) first, when
+    # first_tension_at_driven_face says
+    z_rigid = 1e6 * z_c
+    x, t = sl.bar_rupture_1d(lambda s: z_rigid / (2 * z_c) * sl.triangle(s, p, tau_r, tau_d),
+                             tau_r + tau_d, z_c, z_rigid, sigma_f, L, c0)
+    assert x == pytest.approx(L)
+    assert t == pytest.approx(sl.first_tension_at_driven_face(p, tau_r, tau_d, sigma_f, L, c0),
+                              abs=0.1e-6)
+    # in.spall's bar and striker (pulse 139 us, longer than the 62 us round trip): the face
+    # still first, later than with the table; a 0.1 m striker (39 us) breaks inside first
+    z_b = sl.impedance(E_BAR, RHO_BAR)
+    c_b = sl.wave_speed(E_BAR, RHO_BAR)
+    for LP, TR, at_face in ((0.2, 60e-6, True), (0.1, 20e-6, False)):
+        x, t = sl.bar_rupture_1d(lambda s: sl.striker_pulse(s, 7.5, LP, TR, E_BAR, RHO_BAR),
+                                 2 * LP / c_b + TR, z_c, z_b, sigma_f, L, c0)
+        assert (x == pytest.approx(L)) == at_face, (LP, x)
+    assert 0.07 < x < 0.08 and t < 2 * L / c0 + 5e-6
+
+
 def test_pulse_rupture_1d_is_elastic_rupture_1d_for_the_triangle():
     args = (43e6, 62e-6, 76e-6)
     assert sl.pulse_rupture_1d(lambda s: sl.triangle(s, *args), 138e-6, 19.2e6, 0.12,

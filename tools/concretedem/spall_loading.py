@@ -192,3 +192,31 @@ def bar_face_stress_1d(t, incident, z_c, z_b, length, c0, reflections=20):
         sigma = sigma + (1.0 + R) * (-1) ** k * R ** (k - 1) * gain * incident(
             t - 2.0 * k * length / c0)
     return sigma
+
+
+def bar_rupture_1d(incident, duration, z_c, z_b, sigma_f, length, c0, nx=241, nt=4001,
+                   reflections=20):
+    """Where and when the net tension first reaches sigma_f anywhere in the rod of
+    bar_face_stress_1d (the face's returns included, unlike pulse_rupture_1d): the wave
+    entering at the face is a(t) = sum_k (-R)^k g(t - 2 k L / C0), the stress at distance z
+    from the face a(t - z / C0) - a(t - (2 L - z) / C0). incident(t) is zero after
+    `duration`. Returns (x from the free end, t) on a grid of nx positions and nt times up to
+    4 L / C0 + duration, or (None, None)."""
+    gain, R = bar_transmission(z_c, z_b), (z_b - z_c) / (z_b + z_c)
+
+    def entering(s):
+        a = gain * incident(s)
+        for k in range(1, reflections + 1):
+            a = a + (-R) ** k * gain * incident(s - 2.0 * k * length / c0)
+        return a
+
+    z = np.linspace(0.0, length, nx)
+    t = np.linspace(0.0, 4.0 * length / c0 + duration, nt)
+    tt, zz = np.meshgrid(t, z, indexing="ij")
+    tension = entering(tt - (2.0 * length - zz) / c0) - entering(tt - zz / c0)
+    reached = tension >= sigma_f
+    rows = np.flatnonzero(reached.any(axis=1))
+    if rows.size == 0:
+        return None, None
+    k = rows[0]
+    return float(length - z[np.flatnonzero(reached[k])[0]]), float(t[k])
