@@ -113,8 +113,9 @@ def test_outputs_and_triggered_snapshots(tmp_path, specimen):
 
 
 def test_rate_model_and_table_driver(tmp_path, specimen):
-    """model rate puts the CEB law on the pair style; driver tables moves the platens as the
-    tables say (here: the input face at a ramp to 8 m/s, the output face held)."""
+    """model rate puts the CEB law on the pair style (with the calibrated file's shear
+    rupture); driver tables moves the platens as the tables say (here: the input face at a
+    ramp to 8 m/s, the output face held)."""
     table_in = tmp_path / "in.table"
     table_in.write_text("0 0\n2e-6 8\n1e-3 8\n")
     table_out = tmp_path / "out.table"
@@ -123,7 +124,7 @@ def test_rate_model_and_table_driver(tmp_path, specimen):
                    input_table=table_in, output_table=table_out, stop_fraction=0.9,
                    out="tables")
     log = (tmp_path / "tables.log").read_text()
-    assert "pair_style      concrete gamma 1.5 rate ceb sigma_cs 60e6" in log
+    assert "pair_style      concrete gamma 1.5 shear_rupture yes rate ceb sigma_cs 60e6" in log
     assert run.info["foot"] == 0 and run.tables
     s = run.series
     t = s["v_t"]
