@@ -69,7 +69,8 @@ def run(p, a):
     c0, _ = long_wave_speeds(E, nu, rho)
     t_end = a.t_end or 2.0 * a.length / c0
     run = run_step_wave(a.data, read_parameter_file(a.potential), Path(a.workdir), t_end,
-                        gamma=gamma, velocity=a.velocity, nprocs=a.nprocs)
+                        gamma=gamma, velocity=a.velocity, nprocs=a.nprocs,
+                        shear_rupture=header["shear_rupture"])
     for line in report(run, E, nu, rho):
         print(line, flush=True)
     missing = [f.level for f in run.fronts if f.speed is None]
