@@ -470,8 +470,8 @@ def calibrate(p, a):
         f"# test:      platen_layer {loading.platen_layer:g} lateral {loading.lateral} gauge "
         f"{loading.gauge}: {loading.describe()}",
         f"# calibrated by tools/calibrate.py: strain rate {a.strain_rate} 1/s, local damping "
-        f"{a.damping}, time step {a.dt_fraction:g} x critical, {say.count} tests in {elapsed:.0f} s ({a.jobs} at once; test run "
-        f"times add up to {say.busy:.0f} s)",
+        f"{a.damping}, time step {a.dt_fraction:g} x critical, {say.count} tests in "
+        f"{elapsed:.0f} s ({a.jobs} at once; test run times add up to {say.busy:.0f} s)",
         f"# measured:  E = {E_final:.4g} Pa, nu = {nu_final:.4f}, ft = {ft:.4g} Pa, "
         f"fc = {fc:.4g} Pa",
         f"# wave:      {wave_line}",

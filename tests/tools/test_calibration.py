@@ -112,14 +112,17 @@ def test_header_of_the_shipped_files():
     root = Path(__file__).resolve().parents[2] / "potentials"
     h = read_header(root / "spalling-42.concrete")
     assert h["target"] == {"E": 35e9, "nu": 0.2, "ft": 4e6, "fc": 42e6, "rho": 2350}
-    assert h["gamma"] == 1.5 and h["strain_rate"] == 0.25
-    assert h["fit"].startswith("alpha 3.4237, beta 4.1593, chi 6.0065")
-    assert read_header(root / "compression-60.concrete")["strain_rate"] == 1.0
-    # the 'measured:' line: what the file gives on its assembly
-    assert h["measured"] == {"E": 35.0e9, "ft": 3.821e6, "fc": 4.157e7}
+    assert h["gamma"] == 1.5 and h["strain_rate"] == 0.25 and h["shear_rupture"] == "yes"
+    assert h["dt_fraction"] == 0.6 and h["loading"] == (1.0, "free", "inner")
+    assert h["fit"].startswith("alpha 3.9345, beta 4.2405, chi 6.532")
+    c = read_header(root / "compression-60.concrete")
+    assert c["strain_rate"] == 0.5 and c["shear_rupture"] == "yes"
+    # the 'measured:' line: what the file gives on its assembly; the step wave's fronts
+    assert h["measured"] == {"E": 3.529e10, "ft": 4e6, "fc": 4.202e7}
+    assert h["wave_fronts"] == (4099.0, 3990.0, 3873.0)
     assert read_header(root / "illustrative.concrete") == {
         "target": {}, "measured": {}, "gamma": None, "shear_rupture": "no", "strain_rate": None,
-        "dt_fraction": None, "fit": None, "loading": None}
+        "dt_fraction": None, "fit": None, "loading": None, "wave_fronts": None}
 
 
 def test_header_records_the_pair_option_and_time_step(tmp_path):

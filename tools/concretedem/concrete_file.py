@@ -46,7 +46,7 @@ def read_header(path):
     'strain_rate' (of the 'calibrated by' line), 'fit'
     (the text of the 'macro-micro fit:' line) and 'loading' ((platen_layer, lateral, gauge) of
     the 'test:' line); a line that is missing gives None (an empty dict for 'target' and
-    'measured')."""
+    'measured'), and 'wave_fronts' ((c10, c25, c50) in m/s of the 'wave:' line)."""
     import re
     text = Path(path).read_text()
 
@@ -75,7 +75,18 @@ def read_header(path):
             "strain_rate": float(rate) if rate else None,
             "dt_fraction": float(dt_fraction) if dt_fraction else None,
             "fit": line(r"^# macro-micro fit: (.*)$"),
+            "wave_fronts": _wave_fronts(line(r"^# wave: +(.*)$")),
             "loading": _loading(text)}
+
+
+def _wave_fronts(text):
+    """(c10, c25, c50) in m/s of a 'wave:' header line, None without one (or a front missing)."""
+    import re
+    m = re.search(r"fronts at 10 / 25 / 50 % .*?: (\S+) / (\S+) / (\S+) m/s", text or "")
+    try:
+        return tuple(float(x) for x in m.groups()) if m else None
+    except ValueError:
+        return None
 
 
 def _loading(text):
