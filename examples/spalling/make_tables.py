@@ -7,10 +7,10 @@ and decay times follow from Table 1 of Hentz et al. (2004) with the 1D elastic e
 concretedem.spall_loading: tau_d from the rupture distance Z_c at the failure stress sigma_td,
 tau_r from the strain rate edot. The face velocity is Eq. 9, V = sigma / (rho C0).
 
-C0 = sqrt(E / rho) with rho = 2350 kg/m3 (the concrete) and, by default, the E that the
-calibration measured on the assembly (the 'measured:' line of the parameter file's header).
-When the wave speed of the calibrated assembly has been measured, regenerate the tables with
-it: ./make_tables.py --c0 3840 (and give the same --c0 to `cdem spall`).
+C0 is by default the wave speed measured on the calibrated assembly (the 50 % front of the
+'wave:' line of the parameter file's header), else sqrt(E / rho) with rho = 2350 kg/m3 (the
+concrete) and the E that the calibration measured on the assembly (the 'measured:' line). Give
+the same C0 to `cdem spall --c0`.
 
     ./make_tables.py                              # BE16.table, BE12.table beside this script
     ./make_tables.py --c0 3840 --outdir /tmp      # another wave speed
@@ -55,7 +55,8 @@ def main(argv=None):
                                             "--potential)")
     ap.add_argument("--rho", type=float, default=CONCRETE["rho"],
                     help="density of the concrete, kg/m3 (default: %(default)s)")
-    ap.add_argument("--c0", type=float, help="wave speed, m/s (default: sqrt(E / rho))")
+    ap.add_argument("--c0", type=float, help="wave speed, m/s (default: the 50 % front of the "
+                    "potential's 'wave:' header line, else sqrt(E / rho))")
     ap.add_argument("--pulse", choices=["table1", "issue"], default="table1",
                     help="rise and decay times fitted to Table 1 or the issue's (default: "
                          "%(default)s)")
@@ -65,9 +66,15 @@ def main(argv=None):
     E = a.E if a.E is not None else read_header(a.potential)["measured"].get("E")
     if E is None:
         ap.error(f"{a.potential}: no measured E in the header; give --E")
-    c0 = a.c0 if a.c0 is not None else sl.wave_speed(E, a.rho)
-    source = (f"C0 = {c0:.1f} m/s given" if a.c0 is not None else
-              f"C0 = sqrt(E / rho) = {c0:.1f} m/s")
+    fronts = read_header(a.potential)["wave_fronts"]
+    if a.c0 is not None:
+        c0, source = a.c0, f"C0 = {a.c0:.1f} m/s given"
+    elif fronts:
+        c0 = fronts[2]
+        source = f"C0 = {c0:.1f} m/s measured (the 50 % front of {Path(a.potential).name})"
+    else:
+        c0 = sl.wave_speed(E, a.rho)
+        source = f"C0 = sqrt(E / rho) = {c0:.1f} m/s"
     print(f"E = {E:.4g} Pa, rho = {a.rho:g} kg/m3, {source}")
     length = SPECIMEN["length"]
     for test, (p, tau_r, tau_d) in pulses(a.pulse, E, c0).items():

@@ -73,7 +73,7 @@ def test_the_platen_drives_the_face_at_eq9_on_1_and_2_ranks(work):
 def test_strong_model_scales_T_and_cdem_spall_reads_the_run(work):
     log = spall_run(work, 1, "strong", "strong")
     T = float(re.search(r"model strong: local T = (\S+) Pa", log).group(1))
-    assert T == pytest.approx(2.23655e6 * 6.4e6 / 3.821e6, rel=1e-5)
+    assert T == pytest.approx(2.45173e6 * 6.4e6 / 4.0e6, rel=1e-5)
     proc = subprocess.run([sys.executable, str(ROOT / "tools" / "cdem"), "spall",
                            str(work / "strong"), "--no-figures"],
                           capture_output=True, text=True, timeout=300)
@@ -84,7 +84,7 @@ def test_strong_model_scales_T_and_cdem_spall_reads_the_run(work):
 
 def test_rate_law_with_the_instantaneous_strain_rate(work):
     log = spall_run(work, 1, "rate", tend=1e-6, tau=0)
-    assert "model rate: local T = 2.23655e+06 Pa rate hentz tau 0" in log
+    assert "model rate: local T = 2.45173e+06 Pa rate hentz tau 0 cohesion no" in log
     assert (work / "BE16-rate-tau0.chunk").is_file()     # the default name says tau
 
 
