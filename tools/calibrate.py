@@ -342,7 +342,7 @@ def main(argv=None):
     p.add_argument("--ratios", default="0.2,0.5,0.8", help="Ks/Kn of the elastic tests")
     p.add_argument("--strain-rate", type=float, default=1.0, help="loading rate (1/s)")
     p.add_argument("--damping", type=float, default=0.7, help="local damping")
-    p.add_argument("--dt-fraction", type=float, default=0.6,
+    p.add_argument("--dt-fraction", type=float, default=0.3,
                    help="time step as a fraction of the pair style's critical time step estimate")
     p.add_argument("--shear-rupture", choices=["no", "yes"], default="no",
                    help="the pair style's shear_rupture option in every test (recorded in the "

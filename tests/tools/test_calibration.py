@@ -103,7 +103,7 @@ def test_strength_windows_scale_with_the_target_strain():
     assert t["max_strain"] == pytest.approx(10 * 1e-4) and t["ramp_strain"] == pytest.approx(6e-5)
     assert c["max_strain"] == pytest.approx(10 * 1e-3) and c["ramp_strain"] == pytest.approx(4e-4)
     assert t["stop_fraction"] == c["stop_fraction"] == STOP_FRACTION
-    assert t["stop_stress"] == pytest.approx(1.5 * 4e6) and c["stop_stress"] == pytest.approx(60e6)
+    assert "stop_stress" not in t and "stop_stress" not in c
 
 
 def test_header_of_the_shipped_files():

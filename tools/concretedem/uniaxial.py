@@ -14,7 +14,6 @@ ROOT = Path(__file__).resolve().parents[2]
 DECK = ROOT / "examples" / "calibration" / "in.uniaxial"
 # a strength test ends once the stress has fallen below this fraction of its peak
 STOP_FRACTION = 0.8
-STOP_ABOVE = 1.5      # a strength test also stops once its stress exceeds this x its target
 COEFFS = ("E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c", "zeta")
 
 
@@ -99,13 +98,13 @@ class Curve:
 def strength_window(mode, strength, E):
     """Strain window of a strength test for a target strength and E (scale s = strength / E):
     the platens ramp up over 0.6 s (tension) or 0.4 s (compression), the test runs to at most
-    10 s and stops once the stress has fallen below STOP_FRACTION of its peak, or once it
-    exceeds STOP_ABOVE x the target (the largest stress is then a lower bound of the
-    strength, and the curve has no peak)."""
+    10 s and stops once the stress has fallen below STOP_FRACTION of its peak. (No stop at a
+    stress above the target: a value cut at a fixed multiple of the target does not move with
+    the parameters and stalls the secant steps of the search; run_uniaxial's stop_stress is
+    for probes.)"""
     scale = strength / E
     ramp = 0.6 if mode == "tension" else 0.4
-    return dict(max_strain=10.0 * scale, ramp_strain=ramp * scale, stop_fraction=STOP_FRACTION,
-                stop_stress=STOP_ABOVE * strength)
+    return dict(max_strain=10.0 * scale, ramp_strain=ramp * scale, stop_fraction=STOP_FRACTION)
 
 
 def lammps_executable():
