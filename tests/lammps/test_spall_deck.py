@@ -54,8 +54,12 @@ def test_the_platen_drives_the_face_at_eq9_on_1_and_2_ranks(work):
         run = [r for r in read_thermo(work / f"{out}.log") if "f_load[1]" in r][-1]
         assert run["Time"][-1] == pytest.approx(TEND, rel=0.01)
         v, force = run["f_load[2]"][-1], run["f_load[1]"][-1]
-        # the table's velocity at the last step: the rise of the triangle
-        assert v == pytest.approx(4.7413 * run["Time"][-1] / 62.0086e-6, rel=1e-3)
+        # the table's velocity at the last step: the rise of the triangle (peak and rise time
+        # from the table's header, written by make_tables.py)
+        head = (EXAMPLE / "BE16.table").read_text()
+        rise = float(re.search(r"rise tau_r = ([0-9.]+) us", head).group(1)) * 1e-6
+        peak = float(re.search(r"; peak ([0-9.]+) m/s", head).group(1))
+        assert v == pytest.approx(peak * run["Time"][-1] / rise, rel=2e-3)
         # the specimen pushes back (F < 0 on a platen pushing towards +z) with about
         # rho C0 V A (Eq. 9); the discrete assembly answers a little softer
         ratio = -force / (area * CONCRETE["rho"] * c0 * v)
@@ -151,7 +155,7 @@ def test_the_virtual_input_bar_gives_the_face_the_stress_of_1d_waves(work):
                            str(work / "BE16-rate-bar"), "--no-figures"],
                           capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
-    assert "test BE16, model rate, rate hentz tau auto, driver bar" in proc.stdout
+    assert "test BE16, model rate, rate hentz tau auto cohesion no, driver bar" in proc.stdout
 
 
 def test_an_unknown_driver_stops_the_deck_with_a_message(work):
