@@ -271,3 +271,25 @@ def test_run_parallel_keeps_the_order_and_runs_two_at_once():
     assert peak[0] == 2
     peak[0] = 0
     assert run_parallel([job(k) for k in range(3)], jobs=1) == [0, 1, 2] and peak[0] == 1
+
+
+def test_strength_search_survives_a_ratio_that_jumps_in_k():
+    """fc/ft jumping from 10 to 14 at k = 2.2 (target 12): the secant on k returns to a value
+    measured before; the search then measures at the lower bound of k instead of failing."""
+    import math
+    from concretedem.calibration import StrengthSearch
+
+    def ratio(k):
+        return 10.0 if k < 2.2 - 1e-9 else 14.0
+
+    search = StrengthSearch(ft=1.0, fc=12.0, T=1.0, c=2.0, phi_i=30.0)
+    proposed = []
+    for _ in range(6):
+        T, c, phi, need_t, need_c = search.propose()
+        if search.done() or not need_c:
+            break
+        proposed.append(c / T)
+        search.record(T, c, phi, ft=T, fc=T * ratio(c / T))
+    # k = 2, 2.4, the secant's 2.2, then the lower bound tan(phi_i) of the phi_down track
+    assert proposed[:3] == pytest.approx([2.0, 2.4, 2.2])
+    assert proposed[3] == pytest.approx(math.tan(math.radians(30.0)))

@@ -306,6 +306,11 @@ class StrengthSearch:
                        if k <= math.tan(math.radians(p)) * (1 + 1e-6)]
         else:
             history = [(p, r) for (k, p, r) in points if k >= b.c_max_over_T * (1 - 1e-6)]
+        if not history:
+            # the secant on k ended on a value measured before (fc/ft not monotonic in k)
+            # without a round at the bound of k this track starts from: measure there first
+            self.k = math.tan(math.radians(self.phi_i)) if at_low else b.c_max_over_T
+            return
         phi = secant_step(history, target, b.phi_i_min, b.phi_i_max)
         if phi is None:
             self.track = "stopped"
