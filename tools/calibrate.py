@@ -82,6 +82,30 @@ def reachable_poisson(nu, alpha, say):
     return 0.98 / alpha
 
 
+def elastic_test(spec, coeffs, workdir, common, say, what):
+    """One elastic test with unbreakable links (T = c = UNBREAKABLE) and its progress line
+    'what: E = ..., nu = ...'. Returns (curve, E, nu)."""
+    started = time.time()
+    curve = run_uniaxial(spec, dict(coeffs, T=UNBREAKABLE, c=UNBREAKABLE), workdir,
+                         max_strain=1e-4, **common)
+    E, nu = elastic_moduli(curve)
+    say.test(what, f"E = {E:.4g}, nu = {nu:.4f}", started)
+    return curve, E, nu
+
+
+def strength_test(a, spec, coeffs, workdir, mode, common, say, what):
+    """One strength test (the window of the target strength of mode) and its progress line
+    'what: ft = ...' (or fc). Returns the peak."""
+    target = a.ft if mode == "tension" else a.fc
+    started = time.time()
+    curve = run_uniaxial(spec, coeffs, workdir, mode=mode, **strength_window(mode, target, a.E),
+                         **common)
+    peak, _ = curve.peak()
+    late = "" if curve.past_peak() else " (no peak within the test)"
+    say.test(what, f"{'ft' if mode == 'tension' else 'fc'} = {peak:.4g}{late}", started)
+    return peak
+
+
 def match_modulus_and_poisson(a, spec, work, say, common, base, r_target, E_in, nu_target):
     """Step 2: elastic tests, the E given to the pair style scaled by target / measured and
     Ks/Kn moved by secant steps on the measured nu, until E is within 1 % and nu within 0.01
@@ -91,12 +115,9 @@ def match_modulus_and_poisson(a, spec, work, say, common, base, r_target, E_in, 
     seen = []    # (r, measured nu)
     for k in range(6):
         nu_in = (1.0 - r_target) / (alpha + r_target)
-        coeffs = dict(base, E=E_in, nu=nu_in, T=UNBREAKABLE, c=UNBREAKABLE)
-        started = time.time()
-        curve = run_uniaxial(spec, coeffs, work / f"elastic-check{k}", max_strain=1e-4, **common)
-        E_meas, nu_meas = elastic_moduli(curve)
-        say.test(f"elastic check, E given {E_in:.4g}, Ks/Kn = {r_target:.4f}",
-                 f"E = {E_meas:.4g}, nu = {nu_meas:.4f}", started)
+        curve, E_meas, nu_meas = elastic_test(
+            spec, dict(base, E=E_in, nu=nu_in), work / f"elastic-check{k}", common, say,
+            f"elastic check, E given {E_in:.4g}, Ks/Kn = {r_target:.4f}")
         if abs(E_meas - a.E) <= 0.01 * a.E and abs(nu_meas - nu_target) <= 0.01:
             break
         E_in = corrected_young_modulus(E_in, a.E, E_meas)
@@ -162,16 +183,9 @@ def strength_calibration(a, spec, work, say, common, base, start, bounds):
             with lock:
                 if key in measured:
                     return measured[key]
-            target = a.ft if mode == "tension" else a.fc
-            started = time.time()
-            curve = run_uniaxial(spec, dict(base, T=T, c=c, phi_i=phi),
-                                 work / f"{mode}-T{T:.4g}-c{c:.4g}-phi{phi:.4g}", mode=mode,
-                                 **strength_window(mode, target, a.E), **common)
-            peak, _ = curve.peak()
-            late = "" if curve.past_peak() else " (no peak within the test)"
-            name = "ft" if mode == "tension" else "fc"
-            say.test(f"{mode} T = {T:.4g}, c = {c:.4g}, phi_i = {phi:.4g}",
-                     f"{name} = {peak:.4g}{late}", started)
+            peak = strength_test(a, spec, dict(base, T=T, c=c, phi_i=phi),
+                                 work / f"{mode}-T{T:.4g}-c{c:.4g}-phi{phi:.4g}", mode, common,
+                                 say, f"{mode} T = {T:.4g}, c = {c:.4g}, phi_i = {phi:.4g}")
             with lock:
                 measured[key] = peak
             return peak
@@ -216,11 +230,8 @@ def final_checks(a, spec, work, say, common, final, rho):
     from concretedem.wave import long_wave_speeds, run_step_wave
 
     def elastic():
-        started = time.time()
-        curve = run_uniaxial(spec, dict(final, T=UNBREAKABLE, c=UNBREAKABLE),
-                             work / "final-elastic", max_strain=1e-4, **common)
-        E, nu = elastic_moduli(curve)
-        say.test("final elastic", f"E = {E:.4g}, nu = {nu:.4f}", started)
+        curve, E, nu = elastic_test(spec, final, work / "final-elastic", common, say,
+                                    "final elastic")
         return curve, (E, nu)
 
     def wave():
@@ -246,27 +257,17 @@ def spread_checks(a, spec, spread, work, say, common, final):
     (data file, E, nu, ft, fc), the calibration assembly's first."""
     def elastic(path, name):
         def call():
-            started = time.time()
-            curve = run_uniaxial(Specimen(path, spec.length, spec.area, spec.radius),
-                                 dict(final, T=UNBREAKABLE, c=UNBREAKABLE),
-                                 work / f"spread-{name}-elastic", max_strain=1e-4, **common)
-            E, nu = elastic_moduli(curve)
-            say.test(f"{path.name} elastic", f"E = {E:.4g}, nu = {nu:.4f}", started)
+            _, E, nu = elastic_test(Specimen(path, spec.length, spec.area, spec.radius), final,
+                                    work / f"spread-{name}-elastic", common, say,
+                                    f"{path.name} elastic")
             return E, nu
         return call
 
     def strength(path, name, mode):
         def call():
-            started = time.time()
-            target = a.ft if mode == "tension" else a.fc
-            curve = run_uniaxial(Specimen(path, spec.length, spec.area, spec.radius), final,
-                                 work / f"spread-{name}-{mode}", mode=mode,
-                                 **strength_window(mode, target, a.E), **common)
-            peak, _ = curve.peak()
-            late = "" if curve.past_peak() else " (no peak within the test)"
-            say.test(f"{path.name} {mode}", f"{'ft' if mode == 'tension' else 'fc'} = "
-                     f"{peak:.4g}{late}", started)
-            return peak
+            return strength_test(a, Specimen(path, spec.length, spec.area, spec.radius), final,
+                                 work / f"spread-{name}-{mode}", mode, common, say,
+                                 f"{path.name} {mode}")
         return call
 
     say(f"spread: the final values on {len(spread)} other packing(s)")
