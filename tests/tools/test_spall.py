@@ -117,13 +117,19 @@ def write_chunk(path):
                          f" 1e-5 0\n")
 
 
-def write_log(path, test="BE12", model="rate", driver=None):
+def write_log(path, test="BE12", model="rate", driver=None, shear_rupture=None):
     rows = "\n".join(f"{s} {s * DT!r} 1000 {1000 - min(s, 100)} {min(s, 100)}"
                      for s in CHUNK_STEPS)
     rate = " rate hentz tau auto" if model == "rate" else ""
     # without a driver the log of the deck before it had the bar
     drive = f"spalling driver {driver}: striker V0 = 15 m/s\n" if driver else ""
-    path.write_text(f"LAMMPS (4 Feb 2025)\nspalling {test}, model {model}: local T = "
+    # without shear_rupture a log with no pair_style line; else the lines LAMMPS echoes: as
+    # read, partly substituted, and substituted
+    pair = (f"pair_style      concrete gamma 1.5 shear_rupture ${{shear_rupture}} ${{rate}}\n"
+            f"pair_style      concrete gamma 1.5 shear_rupture {shear_rupture} ${{rate}}\n"
+            f"pair_style      concrete gamma 1.5 shear_rupture {shear_rupture}{rate}\n"
+            if shear_rupture else "")
+    path.write_text(f"LAMMPS (4 Feb 2025)\n{pair}spalling {test}, model {model}: local T = "
                     f"2.23655e+06 Pa{rate}\n{drive}"
                     f"   Step          Time        c_links[1]     c_links[2]     c_links[3]\n"
                     f"{rows}\nLoop time of 12.5 on 2 procs for 150 steps with 240 atoms\n")
@@ -170,7 +176,8 @@ def test_two_planes_their_distance_time_stress_and_ejection_velocity(run):
     assert not r["crushed"]
     assert r["links_created"] == 1000 and r["broken_final"] == 100
     assert r["settings"] == {"test": "BE12", "model": "rate", "T": 2.23655e6,
-                             "rate": "rate hentz tau auto", "driver": "table"}
+                             "rate": "rate hentz tau auto", "driver": "table",
+                             "shear_rupture": "no"}
     assert r["cost"] == (12.5, 2, 150)
 
 
@@ -417,3 +424,16 @@ def test_cdem_spall_missing_file_is_one_line_and_status_2(tmp_path):
                          capture_output=True, text=True, timeout=60)
     assert out.returncode == 2
     assert out.stderr.count("\n") == 1 and "nothing.log: no such file" in out.stderr
+
+
+@pytest.mark.parametrize("option", ["yes", "no"])
+def test_the_shear_rupture_of_the_substituted_pair_style_line_is_in_the_tables(run, tmp_path,
+                                                                               option):
+    write_log(Path(f"{run}.log"), shear_rupture=option)
+    r = analyse(run)
+    assert r["settings"]["shear_rupture"] == option
+    spall.write_tables([("BE12-rate", r)], tmp_path / "t.csv", tmp_path / "t.md")
+    header, _, row = (tmp_path / "t.md").read_text().splitlines()[:3]
+    assert dict(zip(header.split(" | "), row.split(" | ")))["shear rupture"] == option
+    lines = (tmp_path / "t.csv").read_text().splitlines()
+    assert dict(zip(lines[0].split(","), lines[1].split(",")))["shear_rupture"] == option
