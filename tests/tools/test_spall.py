@@ -31,6 +31,9 @@ PLANE_B = {"z": 0.079, "t_r": 70e-6, "peak": 12e6, "t_peak": 66e-6}   # Z_c = 41
 QUIET_BAND = 0.015                 # damaged, but both sides move together
 # mass-weighted velocities of the pieces once separated: impacted, middle, free
 V_PIECES = (0.3, 2.0, 5.0)
+# optionally a separation from the driven face: the first slice damaged from 70 us and its
+# lower half (z < 1 mm) moving at FACE_V once the pieces move
+FACE = {"z": 1e-3, "t_r": 70e-6, "v": -1.0}
 FRAME_STEPS = np.arange(0, 151, 10)     # dumps every 20 us to 300 us
 CHUNK_STEPS = np.arange(0, 151)         # slices every 2 us
 
@@ -51,7 +54,7 @@ def piece_of(z):
     return np.searchsorted([PLANE_A["z"], PLANE_B["z"]], z)
 
 
-def velocity(z, r, t, k):
+def velocity(z, r, t, k, face=False):
     """Axial velocities at time t (frame k): zero before 100 us; then each piece at its speed,
     mass-weighted (large elements v + d, small v - 8 d: the number mean is off by 3.5 d), the
     impacted piece oscillating +-0.2 m/s from frame to frame."""
@@ -60,11 +63,14 @@ def velocity(z, r, t, k):
     v = np.array(V_PIECES)[piece_of(z)]
     v = v + np.where(piece_of(z) == 0, 0.2 * (-1) ** k, 0.0)
     d = 0.2
-    return np.where(r > 0.75e-3, v + d, v - 8 * d)
+    v = np.where(r > 0.75e-3, v + d, v - 8 * d)
+    return np.where(z < FACE["z"], FACE["v"], v) if face else v
 
 
-def damage(z, t):
+def damage(z, t, face=False):
     d = np.zeros_like(z)
+    if face and t >= FACE["t_r"] - 1e-12:
+        d[z < 2e-3] = 0.5
     for band, t_on in ((PLANE_A["z"], PLANE_A["t_r"]), (PLANE_B["z"], PLANE_B["t_r"]),
                        (QUIET_BAND, 30e-6)):
         if t >= t_on - 1e-12:
@@ -72,13 +78,13 @@ def damage(z, t):
     return d
 
 
-def write_dump(path, spread_damage=False):
+def write_dump(path, spread_damage=False, face=False):
     e = elements()
     with open(path, "w") as fh:
         for k, step in enumerate(FRAME_STEPS):
             t = step * DT
-            vz = velocity(e[:, 2], e[:, 3], t, k)
-            dmg = np.full(len(e), 0.6) if spread_damage and t > 0 else damage(e[:, 2], t)
+            vz = velocity(e[:, 2], e[:, 3], t, k, face)
+            dmg = np.full(len(e), 0.6) if spread_damage and t > 0 else damage(e[:, 2], t, face)
             z = e[:, 2] + vz * t
             fh.write(f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF ATOMS\n{len(e)}\n"
                      "ITEM: BOX BOUNDS mm mm mm\n-0.02 0.02\n-0.02 0.02\n0 0.2\n"
@@ -102,7 +108,7 @@ def slice_sigma(z, t):
     return -1e6   # compression elsewhere
 
 
-def write_chunk(path):
+def write_chunk(path, face=False):
     n = 4
     with open(path, "w") as fh:
         fh.write("# Chunk-averaged data for fix slices and group all\n"
@@ -113,7 +119,7 @@ def write_chunk(path):
             fh.write(f"{step} {len(LAYERS)} {n * len(LAYERS)}\n")
             for k, z in enumerate(LAYERS):
                 mean_stress = slice_sigma(z, t) * AREA * 2e-3 / n
-                fh.write(f"  {k + 1} {z!r} {n} 0 {mean_stress!r} {damage(np.array([z]), t)[0]!r}"
+                fh.write(f"  {k + 1} {z!r} {n} 0 {mean_stress!r} {damage(np.array([z]), t, face)[0]!r}"
                          f" 1e-5 0\n")
 
 
@@ -437,3 +443,36 @@ def test_the_shear_rupture_of_the_substituted_pair_style_line_is_in_the_tables(r
     assert dict(zip(header.split(" | "), row.split(" | ")))["shear rupture"] == option
     lines = (tmp_path / "t.csv").read_text().splitlines()
     assert dict(zip(lines[0].split(","), lines[1].split(",")))["shear_rupture"] == option
+
+
+def test_a_separation_from_the_driven_face_is_not_a_rupture_plane(tmp_path):
+    prefix = tmp_path / "BE12-rate"
+    write_dump(f"{prefix}.dump", face=True)
+    write_chunk(f"{prefix}.chunk", face=True)
+    write_log(Path(f"{prefix}.log"))
+    r = analyse(prefix)
+    # face zone: the largest radius (1 mm) and one slice (2 mm)
+    assert r["face_zone"] == pytest.approx(3e-3)
+    assert [round(p["Z_c"], 6) for p in r["planes"]] == [0.069, 0.041]
+    assert len(r["face_planes"]) == 1
+    face = r["face_planes"][0]
+    assert face["z"] == pytest.approx(FACE["z"]) and face["t_rupture"] == pytest.approx(70e-6)
+    # the rest of the impacted piece (0.3 m/s, its oscillation averaging out over the frames
+    # from 120 us) against the layer at -1 m/s
+    assert face["V_e"] == pytest.approx(V_PIECES[0] - FACE["v"], abs=1e-9)
+    # the layer is cut off: the planes' V_e are those of the run without it
+    assert r["planes"][0]["V_e"] == pytest.approx(V_PIECES[1] - V_PIECES[0], abs=1e-9)
+    spall.write_tables([("BE12-rate", r)], tmp_path / "t.csv", tmp_path / "t.md")
+    header, _, row = (tmp_path / "t.md").read_text().splitlines()[:3]
+    cells = dict(zip(header.split(" | "), row.split(" | ")))
+    assert cells["planes"] == "2" and cells["face separation V (m/s)"] == "1.30"
+    # a face zone of zero makes it a plane again
+    assert len(analyse(prefix, face_zone=0.0)["planes"]) == 3
+
+
+def test_without_a_face_separation_the_column_is_empty(run, tmp_path):
+    r = analyse(run)
+    assert r["face_planes"] == []
+    spall.write_tables([("BE12-rate", r)], tmp_path / "t.csv", tmp_path / "t.md")
+    header, _, row = (tmp_path / "t.md").read_text().splitlines()[:3]
+    assert dict(zip(header.split(" | "), row.split(" | ")))["face separation V (m/s)"] == "-"

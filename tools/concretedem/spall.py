@@ -34,6 +34,14 @@ the piece on its impacted side, averaged over the snapshots from `settle` after 
 rupture to the end (once separated, a free fragment's mean velocity is constant; the piece
 held by the platen oscillates about its own mean). sigma_td = rho C0 V_e (Eq. 9).
 
+Separation from the driven face: a plane whose slice centre lies within `face_zone` of the
+impacted face (default: the largest element radius, the thickness of in.spall's driven layer,
+plus one slice) is the specimen leaving the driven layer, which is bonded to it and held at
+the table's velocity (zero once the pulse has passed) or the bar's: it is reported apart
+(`face_planes`, the table's "face separation" column), still cuts the pieces (the layer's
+velocity would otherwise enter the mean of the piece beside it), and is not counted among the
+rupture planes.
+
 The specimen counts as crushed when more than `CRUSHED_LENGTH_FRACTION` of its slices have a
 mean damage of at least `damage_threshold` (damage spread over the specimen, the paper's
 Fig. 11 for the static model).
@@ -240,11 +248,13 @@ def ejection_velocity(times, z0, frames, weight, cuts, lo, hi, index, t_from):
 
 def analyse(frames, chunk, thermo_runs, log_text="", c0=None, rho=None, area=None,
             length=None, damage_threshold=DAMAGE_THRESHOLD, velocity_jump=VELOCITY_JUMP,
-            settle=SETTLE, snapshot=-1, where="the run"):
+            settle=SETTLE, snapshot=-1, face_zone=None, where="the run"):
     """Everything `cdem spall` reports for one run. frames: read_dump of the per-atom dump
     (id, radius, z, vz and a damage column `c_dmg` or named like *damage*); chunk:
     read_ave_chunk of the slices (Coord1 Ncount vz c_stress[3] c_dmg); thermo_runs:
-    read_thermo of the log. Returns a dict (see the keys below)."""
+    read_thermo of the log. face_zone (m): planes closer than this to the impacted face are
+    separations from the driven layer (default: the largest radius plus one slice). Returns a
+    dict (see the keys below)."""
     from .damage import damage_column
     c0 = c0 if c0 is not None else float(np.sqrt(CONCRETE["E"] / CONCRETE["rho"]))
     rho = rho if rho is not None else CONCRETE["rho"]
@@ -284,6 +294,14 @@ def analyse(frames, chunk, thermo_runs, log_text="", c0=None, rho=None, area=Non
         p["V_e"], p["V_e_std"], p["V_e_series"] = ejection_velocity(
             times, z0, cols, w, cuts, edges[0], edges[-1], j, t_from)
         p["sigma_Ve"] = rho * c0 * p["V_e"]
+    if face_zone is None:
+        radius = first.get("radius")
+        face_zone = (float(np.max(radius)) if radius is not None else 0.0) + \
+            float(edges[1] - edges[0])
+    for p in planes:
+        p["face"] = bool(p["z"] - edges[0] < face_zone)
+    face_planes = [p for p in planes if p["face"]]
+    planes = [p for p in planes if not p["face"]]
     # the paper's order: first in time first (then the farther from the free end)
     planes.sort(key=lambda p: (p["t_rupture"] if p["t_rupture"] is not None else np.inf,
                                -p["Z_c"]))
@@ -293,7 +311,8 @@ def analyse(frames, chunk, thermo_runs, log_text="", c0=None, rho=None, area=Non
         "timestep": dt, "c0": c0, "rho": rho, "area": area, "length": L,
         "damage_threshold": damage_threshold, "velocity_jump": velocity_jump,
         "settle": settle, "snapshot_time": float(times[snapshot]),
-        "planes": planes, "candidates": candidates, "profile": profile, "edges": edges,
+        "planes": planes, "face_planes": face_planes, "face_zone": face_zone,
+        "candidates": candidates, "profile": profile, "edges": edges,
         "damage_column": dname,
         "mean_damage": float(np.mean(damage)),
         "damaged_fraction": float(np.mean(damage >= DAMAGED_AT)),
@@ -338,7 +357,8 @@ TABLE_COLUMNS = (
     ("driver", "driver"), ("shear_rupture", "shear rupture"),
     ("ranks", "ranks"), ("wall", "wall time (s)"), ("steps", "steps"),
     ("t_end", "t end (ms)"),
-    ("bands", "damage bands Z_c (mm)"), ("planes", "planes"), ("Z_c", "Z_c (mm)"),
+    ("bands", "damage bands Z_c (mm)"), ("face", "face separation V (m/s)"),
+    ("planes", "planes"), ("Z_c", "Z_c (mm)"),
     ("t_rupture", "t rupture (µs)"),
     ("sigma_hom", "σ hom. (MPa)"), ("V_e", "V_e (m/s)"), ("sigma_Ve", "ρ C0 V_e (MPa)"),
     ("broken", "broken links (%)"), ("damaged", "damaged elements (%)"),
@@ -364,6 +384,7 @@ def table_row(name, result):
         "t_end": f"{result['snapshot_time'] * 1e3:.3g}",
         "bands": _join([result["length"] - c["z"] for c in result["candidates"]], 1e3,
                        "{:.0f}"),
+        "face": _join([p["V_e"] for p in result.get("face_planes", [])], 1.0, "{:.2f}"),
         "planes": str(len(planes)),
         "Z_c": _join([p["Z_c"] for p in planes], 1e3, "{:.0f}"),
         "t_rupture": _join([p["t_rupture"] for p in planes], 1e6, "{:.0f}"),
@@ -397,6 +418,7 @@ def csv_rows(name, result):
             "ranks": cost[1], "wall_s": cost[0], "steps": cost[2],
             "t_end_s": result["snapshot_time"],
             "bands_Z_c": ";".join(repr(result["length"] - c["z"]) for c in result["candidates"]),
+            "face_separation_V": ";".join(repr(p["V_e"]) for p in result.get("face_planes", [])),
             "planes": len(result["planes"]),
             "links_created": result["links_created"], "broken_final": result["broken_final"],
             "broken_before_reflection": result["broken_before_reflection"],

@@ -48,6 +48,10 @@ def register(subparsers):
                         "the one that times the rupture")
     p.add_argument("--velocity-jump", type=float, default=spall.VELOCITY_JUMP,
                    help="separation speed (m/s) of the pieces that makes a candidate a plane")
+    p.add_argument("--face-zone", type=float, default=None,
+                   help="planes closer than this (m) to the impacted face are the specimen "
+                        "leaving the driven layer, reported apart (default: the largest "
+                        "element radius, the driven layer of in.spall, plus one slice)")
     p.add_argument("--settle", type=float, default=spall.SETTLE,
                    help="time after rupture (s) from which V_e is averaged")
     p.add_argument("--table", metavar="NAME",
@@ -94,6 +98,11 @@ def summary(name, r):
              for c in r["candidates"]]
     lines.append(f"  {len(bands)} damage band(s): {'; '.join(bands) or '-'}; "
                  f"{len(r['planes'])} rupture plane(s)")
+    for p in r["face_planes"]:
+        t_r = f"{p['t_rupture'] * 1e6:.1f} us" if p["t_rupture"] is not None else "?"
+        lines.append(f"  separation from the driven face (within {r['face_zone'] * 1e3:.1f} mm "
+                     f"of it, not a rupture plane): z = {p['z'] * 1e3:.0f} mm at {t_r}, the "
+                     f"specimen leaves the driven layer at {p['V_e']:.3f} m/s")
     for j, p in enumerate(r["planes"]):
         t_r = f"{p['t_rupture'] * 1e6:.1f} us" if p["t_rupture"] is not None else "?"
         if p["sigma_hom"] is None:
@@ -118,6 +127,7 @@ def run(args):
         r = spall.analyse(frames, chunk, thermo, text, c0=args.c0, rho=args.rho, area=area,
                           damage_threshold=args.damage_threshold,
                           velocity_jump=args.velocity_jump, settle=args.settle,
+                          face_zone=args.face_zone,
                           where=f"{prefix}.dump")
         name = Path(prefix).name
         print("\n".join(summary(name, r)))
@@ -131,7 +141,10 @@ def run(args):
         notes = [f"Written by `cdem spall` from the runs' files. C0 = {args.c0:.0f} m/s, "
                  f"rho = {args.rho:g} kg/m3; rupture planes: slices (by initial position) "
                  f"with mean damage >= {args.damage_threshold} whose pieces separate at >= "
-                 f"{args.velocity_jump} m/s; V_e averaged from {args.settle * 1e6:g} us after "
+                 f"{args.velocity_jump} m/s, except those within the driven layer and one "
+                 f"slice of the impacted face (the specimen leaving the driven layer: "
+                 f"'face separation', with the velocity of the rest relative to the layer); "
+                 f"V_e averaged from {args.settle * 1e6:g} us after "
                  f"rupture to the end. exp.: Table 1 of Hentz et al. (2004); paper: its "
                  f"Table 2 (strong: T = 4 / 5.1 MPa; rate: T_s = 2.8 MPa with the rate law; "
                  f"static: crushed, no numbers)."]
