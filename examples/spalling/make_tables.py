@@ -55,7 +55,7 @@ def main(argv=None):
                                             "--potential)")
     ap.add_argument("--rho", type=float, default=CONCRETE["rho"],
                     help="density of the concrete, kg/m3 (default: %(default)s)")
-    ap.add_argument("--c0", type=float, help="wave speed, m/s (default: the 50 % front of the "
+    ap.add_argument("--c0", type=float, help="wave speed, m/s (default: the 50 %% front of the "
                     "potential's 'wave:' header line, else sqrt(E / rho))")
     ap.add_argument("--pulse", choices=["table1", "issue"], default="table1",
                     help="rise and decay times fitted to Table 1 or the issue's (default: "

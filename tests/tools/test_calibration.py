@@ -112,14 +112,20 @@ def test_header_of_the_shipped_files():
     root = Path(__file__).resolve().parents[2] / "potentials"
     h = read_header(root / "spalling-42.concrete")
     assert h["target"] == {"E": 35e9, "nu": 0.2, "ft": 4e6, "fc": 42e6, "rho": 2350}
-    assert h["gamma"] == 1.5 and h["strain_rate"] == 0.25 and h["shear_rupture"] == "yes"
+    assert h["gamma"] == 1.5 and h["strain_rate"] == 0.125 and h["shear_rupture"] == "yes"
     assert h["dt_fraction"] == 0.6 and h["loading"] == (1.0, "free", "inner")
     assert h["fit"].startswith("alpha 3.9345, beta 4.2405, chi 6.532")
     c = read_header(root / "compression-60.concrete")
     assert c["strain_rate"] == 0.5 and c["shear_rupture"] == "yes"
     # the 'measured:' line: what the file gives on its assembly; the step wave's fronts
-    assert h["measured"] == {"E": 3.529e10, "ft": 4e6, "fc": 4.202e7}
-    assert h["wave_fronts"] == (4099.0, 3990.0, 3873.0)
+    assert h["measured"] == {"E": 3.5e10, "ft": 4.004e6, "fc": 4.129e7}
+    assert h["wave_fronts"] == (4075.0, 3966.0, 3850.0)
+    # the comparison at gamma 1.1 (7.6 links per element)
+    g = read_header(root / "spalling-42-gamma1.1.concrete")
+    assert g["target"] == h["target"] and g["gamma"] == 1.1 and g["strain_rate"] == 0.25
+    assert g["shear_rupture"] == "yes" and g["loading"] == (1.0, "free", "inner")
+    assert g["measured"] == {"E": 3.495e10, "ft": 4.007e6, "fc": 4.161e7}
+    assert g["fit"].startswith("alpha 3.8303, beta 1.7184, chi 3.0731")
     assert read_header(root / "illustrative.concrete") == {
         "target": {}, "measured": {}, "gamma": None, "shear_rupture": "no", "strain_rate": None,
         "dt_fraction": None, "fit": None, "loading": None, "wave_fronts": None}

@@ -405,8 +405,8 @@ def test_deck_strengths_are_those_of_the_parameter_file():
     deck = (EXAMPLE / "in.spall").read_text()
     potential = ROOT / "potentials" / "spalling-42.concrete"
     assert "../../potentials/spalling-42.concrete" in deck
-    T_s = float(re.search(r"^variable\s+T_s equal (\S+)", deck, re.M).group(1))
-    ft_s = float(re.search(r"^variable\s+ft_s equal (\S+)", deck, re.M).group(1))
+    T_s = float(re.search(r"^variable\s+T_s (?:equal|index) (\S+)", deck, re.M).group(1))
+    ft_s = float(re.search(r"^variable\s+ft_s (?:equal|index) (\S+)", deck, re.M).group(1))
     assert T_s == read_parameter_file(potential)["T"]
     assert ft_s == read_header(potential)["measured"]["ft"]
 
