@@ -476,3 +476,10 @@ def test_without_a_face_separation_the_column_is_empty(run, tmp_path):
     spall.write_tables([("BE12-rate", r)], tmp_path / "t.csv", tmp_path / "t.md")
     header, _, row = (tmp_path / "t.md").read_text().splitlines()[:3]
     assert dict(zip(header.split(" | "), row.split(" | ")))["face separation V (m/s)"] == "-"
+
+
+def test_make_tables_help_runs():
+    # argparse expands % in help texts: a bare one made --help crash
+    proc = subprocess.run([sys.executable, str(EXAMPLE / "make_tables.py"), "--help"],
+                          capture_output=True, text=True)
+    assert proc.returncode == 0 and "--c0" in proc.stdout
