@@ -183,7 +183,7 @@ def test_two_planes_their_distance_time_stress_and_ejection_velocity(run):
     assert r["links_created"] == 1000 and r["broken_final"] == 100
     assert r["settings"] == {"test": "BE12", "model": "rate", "T": 2.23655e6,
                              "rate": "rate hentz tau auto", "driver": "table",
-                             "shear_rupture": "no"}
+                             "shear_rupture": "no", "gamma": None}
     assert r["cost"] == (12.5, 2, 150)
 
 
@@ -437,10 +437,11 @@ def test_the_shear_rupture_of_the_substituted_pair_style_line_is_in_the_tables(r
                                                                                option):
     write_log(Path(f"{run}.log"), shear_rupture=option)
     r = analyse(run)
-    assert r["settings"]["shear_rupture"] == option
+    assert r["settings"]["shear_rupture"] == option and r["settings"]["gamma"] == 1.5
     spall.write_tables([("BE12-rate", r)], tmp_path / "t.csv", tmp_path / "t.md")
     header, _, row = (tmp_path / "t.md").read_text().splitlines()[:3]
-    assert dict(zip(header.split(" | "), row.split(" | ")))["shear rupture"] == option
+    cells = dict(zip(header.split(" | "), row.split(" | ")))
+    assert cells["shear rupture"] == option and cells["gamma"] == "1.5"
     lines = (tmp_path / "t.csv").read_text().splitlines()
     assert dict(zip(lines[0].split(","), lines[1].split(",")))["shear_rupture"] == option
 

@@ -69,8 +69,8 @@ def run_settings(log_text):
     """(test, model, rate, driver) from the lines in.spall prints: 'spalling BE16, model rate:
     local T = ... Pa rate hentz tau auto' (rate is '' without a rate law) and 'spalling driver
     bar: ...' (table or bar; table when the line is absent, as in the logs of the deck before
-    it had the bar), and the pair style's shear_rupture (yes | no); None without the first
-    line."""
+    it had the bar), and the pair style's shear_rupture (yes | no) and gamma (None without a
+    pair_style line); None without the first line."""
     m = re.search(r"^spalling (\w+), model (\w+): local T = ([0-9.e+-]+) Pa ?(.*)$", log_text,
                   re.M)
     if not m:
@@ -79,14 +79,16 @@ def run_settings(log_text):
     # the pair style's shear rupture: its last pair_style line with the variables substituted
     # (LAMMPS echoes each command as read and again as substituted); the style's default, no,
     # when the log has no such line
-    shear = "no"
+    shear, gamma = "no", None
     for line in re.findall(r"^pair_style\s+concrete\b(.*)$", log_text, re.M):
         if "$" not in line:
             sr = re.search(r"\bshear_rupture\s+(\w+)", line)
             shear = sr.group(1) if sr else "no"
+            g = re.search(r"\bgamma\s+([0-9.eE+-]+)", line)
+            gamma = float(g.group(1)) if g else None
     return {"test": m.group(1), "model": m.group(2), "T": float(m.group(3)),
             "rate": m.group(4).strip(), "driver": driver.group(1) if driver else "table",
-            "shear_rupture": shear}
+            "shear_rupture": shear, "gamma": gamma}
 
 
 def run_cost(log_text):
@@ -354,7 +356,7 @@ def _join(values, scale=1.0, fmt="{:.3g}"):
 TABLE_COLUMNS = (
     # key, header of the Markdown table
     ("run", "run"), ("test", "test"), ("model", "model"), ("rate", "rate law"),
-    ("driver", "driver"), ("shear_rupture", "shear rupture"),
+    ("driver", "driver"), ("gamma", "gamma"), ("shear_rupture", "shear rupture"),
     ("ranks", "ranks"), ("wall", "wall time (s)"), ("steps", "steps"),
     ("t_end", "t end (ms)"),
     ("bands", "damage bands Z_c (mm)"), ("face", "face separation V (m/s)"),
@@ -379,6 +381,7 @@ def table_row(name, result):
     row = {
         "run": name, "test": test, "model": model, "rate": s.get("rate") or "none",
         "driver": s.get("driver", "?"), "shear_rupture": s.get("shear_rupture", "?"),
+        "gamma": f"{s['gamma']:g}" if s.get("gamma") is not None else "-",
         "ranks": str(cost[1]) if cost else "-", "wall": f"{cost[0]:.0f}" if cost else "-",
         "steps": str(cost[2]) if cost else "-",
         "t_end": f"{result['snapshot_time'] * 1e3:.3g}",
@@ -415,6 +418,7 @@ def csv_rows(name, result):
     cost = result["cost"] or ("", "", "")
     base = {"run": name, "test": test, "model": model, "rate": s.get("rate", ""),
             "driver": s.get("driver", ""), "shear_rupture": s.get("shear_rupture", ""),
+            "gamma": s.get("gamma") if s.get("gamma") is not None else "",
             "ranks": cost[1], "wall_s": cost[0], "steps": cost[2],
             "t_end_s": result["snapshot_time"],
             "bands_Z_c": ";".join(repr(result["length"] - c["z"]) for c in result["candidates"]),
