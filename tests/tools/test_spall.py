@@ -452,8 +452,8 @@ def test_a_separation_from_the_driven_face_is_not_a_rupture_plane(tmp_path):
     write_chunk(f"{prefix}.chunk", face=True)
     write_log(Path(f"{prefix}.log"))
     r = analyse(prefix)
-    # face zone: the largest radius (1 mm) and one slice (2 mm)
-    assert r["face_zone"] == pytest.approx(3e-3)
+    # face zone: four largest radii (1 mm)
+    assert r["face_zone"] == pytest.approx(4e-3)
     assert [round(p["Z_c"], 6) for p in r["planes"]] == [0.069, 0.041]
     assert len(r["face_planes"]) == 1
     face = r["face_planes"][0]

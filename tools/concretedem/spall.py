@@ -35,8 +35,9 @@ rupture to the end (once separated, a free fragment's mean velocity is constant;
 held by the platen oscillates about its own mean). sigma_td = rho C0 V_e (Eq. 9).
 
 Separation from the driven face: a plane whose slice centre lies within `face_zone` of the
-impacted face (default: the largest element radius, the thickness of in.spall's driven layer,
-plus one slice) is the specimen leaving the driven layer, which is bonded to it and held at
+impacted face (default: four largest element radii: in.spall's driven layer is one largest
+radius thick, and the links of its elements reach gamma (r_i + r_j) <= 3 largest radii
+further at gamma 1.5) is the specimen leaving the driven layer, which is bonded to it and held at
 the table's velocity (zero once the pulse has passed) or the bar's: it is reported apart
 (`face_planes`, the table's "face separation" column), still cuts the pieces (the layer's
 velocity would otherwise enter the mean of the piece beside it), and is not counted among the
@@ -60,6 +61,7 @@ DAMAGE_THRESHOLD = 0.2      # mean damage of a slice that makes it a candidate
 VELOCITY_JUMP = 0.5         # m/s, the separation speed that makes a candidate a rupture plane
 SETTLE = 50e-6              # s after rupture before V_e is averaged
 CRUSHED_LENGTH_FRACTION = 0.25
+FACE_RADII = 4.0            # largest radii from the impacted face: the driven layer's zone
 DAMAGED_AT = 0.1            # damage of an element that counts it as damaged
 
 
@@ -255,7 +257,7 @@ def analyse(frames, chunk, thermo_runs, log_text="", c0=None, rho=None, area=Non
     (id, radius, z, vz and a damage column `c_dmg` or named like *damage*); chunk:
     read_ave_chunk of the slices (Coord1 Ncount vz c_stress[3] c_dmg); thermo_runs:
     read_thermo of the log. face_zone (m): planes closer than this to the impacted face are
-    separations from the driven layer (default: the largest radius plus one slice). Returns a
+    separations from the driven layer (default: four largest radii). Returns a
     dict (see the keys below)."""
     from .damage import damage_column
     c0 = c0 if c0 is not None else float(np.sqrt(CONCRETE["E"] / CONCRETE["rho"]))
@@ -298,8 +300,7 @@ def analyse(frames, chunk, thermo_runs, log_text="", c0=None, rho=None, area=Non
         p["sigma_Ve"] = rho * c0 * p["V_e"]
     if face_zone is None:
         radius = first.get("radius")
-        face_zone = (float(np.max(radius)) if radius is not None else 0.0) + \
-            float(edges[1] - edges[0])
+        face_zone = FACE_RADII * (float(np.max(radius)) if radius is not None else 0.0)
     for p in planes:
         p["face"] = bool(p["z"] - edges[0] < face_zone)
     face_planes = [p for p in planes if p["face"]]

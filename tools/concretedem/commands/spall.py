@@ -50,8 +50,9 @@ def register(subparsers):
                    help="separation speed (m/s) of the pieces that makes a candidate a plane")
     p.add_argument("--face-zone", type=float, default=None,
                    help="planes closer than this (m) to the impacted face are the specimen "
-                        "leaving the driven layer, reported apart (default: the largest "
-                        "element radius, the driven layer of in.spall, plus one slice)")
+                        "leaving the driven layer, reported apart (default: four largest "
+                        "element radii: the driven layer of in.spall and the reach of its "
+                        "links)")
     p.add_argument("--settle", type=float, default=spall.SETTLE,
                    help="time after rupture (s) from which V_e is averaged")
     p.add_argument("--table", metavar="NAME",
@@ -141,8 +142,8 @@ def run(args):
         notes = [f"Written by `cdem spall` from the runs' files. C0 = {args.c0:.0f} m/s, "
                  f"rho = {args.rho:g} kg/m3; rupture planes: slices (by initial position) "
                  f"with mean damage >= {args.damage_threshold} whose pieces separate at >= "
-                 f"{args.velocity_jump} m/s, except those within the driven layer and one "
-                 f"slice of the impacted face (the specimen leaving the driven layer: "
+                 f"{args.velocity_jump} m/s, except those within four largest radii of the "
+                 f"impacted face (the specimen leaving the driven layer: "
                  f"'face separation', with the velocity of the rest relative to the layer); "
                  f"V_e averaged from {args.settle * 1e6:g} us after "
                  f"rupture to the end. exp.: Table 1 of Hentz et al. (2004); paper: its "
