@@ -126,6 +126,10 @@ def test_header_of_the_shipped_files():
     assert g["shear_rupture"] == "yes" and g["loading"] == (1.0, "free", "inner")
     assert g["measured"] == {"E": 3.495e10, "ft": 4.007e6, "fc": 4.161e7}
     assert g["fit"].startswith("alpha 3.8303, beta 1.7184, chi 3.0731")
+    k = read_header(root / "compression-60-gamma1.1.concrete")
+    assert k["target"] == {"E": 30e9, "nu": 0.2, "ft": 5e6, "fc": 60e6, "rho": 2500}
+    assert k["gamma"] == 1.1 and k["strain_rate"] == 0.5 and k["shear_rupture"] == "yes"
+    assert k["measured"] == {"E": 2.989e10, "ft": 4.99e6, "fc": 5.892e7}
     assert read_header(root / "illustrative.concrete") == {
         "target": {}, "measured": {}, "gamma": None, "shear_rupture": "no", "strain_rate": None,
         "dt_fraction": None, "fit": None, "loading": None, "wave_fronts": None}
