@@ -78,9 +78,9 @@ def run_settings(log_text):
     if not m:
         return None
     driver = re.search(r"^spalling driver (\w+):", log_text, re.M)
-    # the pair style's shear rupture: its last pair_style line with the variables substituted
-    # (LAMMPS echoes each command as read and again as substituted); the style's default, no,
-    # when the log has no such line
+    # the pair style's shear rupture and gamma: its last pair_style line with the variables
+    # substituted (LAMMPS echoes each command as read and again as substituted); the style's
+    # default shear_rupture, no, and gamma None when the log has no such line
     shear, gamma = "no", None
     for line in re.findall(r"^pair_style\s+concrete\b(.*)$", log_text, re.M):
         if "$" not in line:

@@ -142,8 +142,10 @@ def run(args):
         notes = [f"Written by `cdem spall` from the runs' files. C0 = {args.c0:.0f} m/s, "
                  f"rho = {args.rho:g} kg/m3; rupture planes: slices (by initial position) "
                  f"with mean damage >= {args.damage_threshold} whose pieces separate at >= "
-                 f"{args.velocity_jump} m/s, except those within four largest radii of the "
-                 f"impacted face (the specimen leaving the driven layer: "
+                 f"{args.velocity_jump} m/s, except those within "
+                 + ("four largest radii" if args.face_zone is None else
+                    f"{args.face_zone * 1e3:g} mm") +
+                 f" of the impacted face (the specimen leaving the driven layer: "
                  f"'face separation', with the velocity of the rest relative to the layer); "
                  f"V_e averaged from {args.settle * 1e6:g} us after "
                  f"rupture to the end. exp.: Table 1 of Hentz et al. (2004); paper: its "
