@@ -77,7 +77,9 @@ def test_the_platen_drives_the_face_at_eq9_on_1_and_2_ranks(work):
 def test_strong_model_scales_T_and_cdem_spall_reads_the_run(work):
     log = spall_run(work, 1, "strong", "strong")
     T = float(re.search(r"model strong: local T = (\S+) Pa", log).group(1))
-    assert T == pytest.approx(2.45173e6 * 6.4e6 / 4.0e6, rel=1e-5)
+    # T_s and ft_s: the deck's defaults (tests/tools/test_spall.py checks them against the
+    # parameter file)
+    assert T == pytest.approx(deck_default("T_s") * 6.4e6 / deck_default("ft_s"), rel=1e-5)
     proc = subprocess.run([sys.executable, str(ROOT / "tools" / "cdem"), "spall",
                            str(work / "strong"), "--no-figures"],
                           capture_output=True, text=True, timeout=300)
@@ -162,3 +164,18 @@ def test_an_unknown_driver_stops_the_deck_with_a_message(work):
     with pytest.raises(LammpsError) as err:
         spall_run(work, 1, "rate", tend=1e-6, driver="hammer")
     assert "driver must be table or bar, not hammer" in err.value.log
+
+
+def test_shear_rupture_no_names_the_run_and_reaches_the_pair_style(work):
+    spall_run(work, 1, "rate", tend=1e-6, shear_rupture="no")
+    assert (work / "BE16-rate-nosr.chunk").is_file()     # the default name says so
+    # the deck's own log echoes the substituted command
+    log = (work / "BE16-rate-nosr.log").read_text()
+    assert re.search(r"^pair_style\s+concrete gamma 1.5 shear_rupture no rate hentz", log,
+                     re.M)
+
+
+def test_a_bad_shear_rupture_stops_the_deck_with_a_message(work):
+    with pytest.raises(LammpsError) as err:
+        spall_run(work, 1, "rate", tend=1e-6, shear_rupture="maybe")
+    assert "shear_rupture must be yes or no, not maybe" in err.value.log
