@@ -63,10 +63,11 @@ def main(argv=None):
     ap.add_argument("--outdir", default=str(HERE), help="where to write the tables")
     a = ap.parse_args(argv)
 
-    E = a.E if a.E is not None else read_header(a.potential)["measured"].get("E")
+    header = read_header(a.potential)
+    E = a.E if a.E is not None else header["measured"].get("E")
     if E is None:
         ap.error(f"{a.potential}: no measured E in the header; give --E")
-    fronts = read_header(a.potential)["wave_fronts"]
+    fronts = header["wave_fronts"]
     if a.c0 is not None:
         c0, source = a.c0, f"C0 = {a.c0:.1f} m/s given"
     elif fronts:

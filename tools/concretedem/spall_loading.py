@@ -110,12 +110,18 @@ def pulse_rupture_1d(pulse, duration, sigma_f, length, c0, nx=2001, nt=4001):
     t = np.linspace(0.0, 2.0 * length / c0 + duration, nt)
     tt, xx = np.meshgrid(t, x, indexing="ij")
     tension = pulse(tt - (length + xx) / c0) - pulse(tt - (length - xx) / c0)
+    return _first_reached(tension, sigma_f, x, t)
+
+
+def _first_reached(tension, sigma_f, positions, t):
+    """(position, time) of the first time row of tension (times x positions) that reaches
+    sigma_f, at its first position that does; (None, None) if none does."""
     reached = tension >= sigma_f
     rows = np.flatnonzero(reached.any(axis=1))
     if rows.size == 0:
         return None, None
     k = rows[0]
-    return float(x[np.flatnonzero(reached[k])[0]]), float(t[k])
+    return float(positions[np.flatnonzero(reached[k])[0]]), float(t[k])
 
 
 def driven_face_stress_1d(t, p, tau_r, tau_d, length, c0, reflections=20):
@@ -177,6 +183,12 @@ def bar_transmission(z_c, z_b):
     return 2.0 * z_c / (z_c + z_b)
 
 
+def bar_reflection(z_c, z_b):
+    """R = (Z_b - Z_c) / (Z_b + Z_c): the factor with which a wave coming back from the
+    specimen reflects at its face with the bar (equal cross-sections)."""
+    return (z_b - z_c) / (z_b + z_c)
+
+
 def bar_face_stress_1d(t, incident, z_c, z_b, length, c0, reflections=20):
     """Axial stress (compression positive) at the face between a semi-infinite input bar of
     impedance z_b carrying incident(t) and a rod of impedance z_c, length L and wave speed C0
@@ -186,7 +198,7 @@ def bar_face_stress_1d(t, incident, z_c, z_b, length, c0, reflections=20):
     than the rod (z_b >> z_c, R -> 1) carrying z_b / (2 z_c) times a pulse f imposes the face
     velocity f / z_c: the velocity-driven face of driven_face_stress_1d."""
     t = np.asarray(t, dtype=float)
-    gain, R = bar_transmission(z_c, z_b), (z_b - z_c) / (z_b + z_c)
+    gain, R = bar_transmission(z_c, z_b), bar_reflection(z_c, z_b)
     sigma = gain * incident(t)
     for k in range(1, reflections + 1):
         sigma = sigma + (1.0 + R) * (-1) ** k * R ** (k - 1) * gain * incident(
@@ -202,7 +214,7 @@ def bar_rupture_1d(incident, duration, z_c, z_b, sigma_f, length, c0, nx=241, nt
     from the face a(t - z / C0) - a(t - (2 L - z) / C0). incident(t) is zero after
     `duration`. Returns (x from the free end, t) on a grid of nx positions and nt times up to
     4 L / C0 + duration, or (None, None)."""
-    gain, R = bar_transmission(z_c, z_b), (z_b - z_c) / (z_b + z_c)
+    gain, R = bar_transmission(z_c, z_b), bar_reflection(z_c, z_b)
 
     def entering(s):
         a = gain * incident(s)
@@ -214,9 +226,4 @@ def bar_rupture_1d(incident, duration, z_c, z_b, sigma_f, length, c0, nx=241, nt
     t = np.linspace(0.0, 4.0 * length / c0 + duration, nt)
     tt, zz = np.meshgrid(t, z, indexing="ij")
     tension = entering(tt - (2.0 * length - zz) / c0) - entering(tt - zz / c0)
-    reached = tension >= sigma_f
-    rows = np.flatnonzero(reached.any(axis=1))
-    if rows.size == 0:
-        return None, None
-    k = rows[0]
-    return float(length - z[np.flatnonzero(reached[k])[0]]), float(t[k])
+    return _first_reached(tension, sigma_f, length - z, t)

@@ -50,9 +50,9 @@ def register(subparsers):
                    help="separation speed (m/s) of the pieces that makes a candidate a plane")
     p.add_argument("--face-zone", type=float, default=None,
                    help="planes closer than this (m) to the impacted face are the specimen "
-                        "leaving the driven layer, reported apart (default: four largest "
-                        "element radii: the driven layer of in.spall and the reach of its "
-                        "links)")
+                        f"leaving the driven layer, reported apart (default: {spall.FACE_RADII:g} "
+                        "largest element radii: the driven layer of in.spall and the reach of "
+                        "its links)")
     p.add_argument("--settle", type=float, default=spall.SETTLE,
                    help="time after rupture (s) from which V_e is averaged")
     p.add_argument("--table", metavar="NAME",
@@ -143,7 +143,7 @@ def run(args):
                  f"rho = {args.rho:g} kg/m3; rupture planes: slices (by initial position) "
                  f"with mean damage >= {args.damage_threshold} whose pieces separate at >= "
                  f"{args.velocity_jump} m/s, except those within "
-                 + ("four largest radii" if args.face_zone is None else
+                 + (f"{spall.FACE_RADII:g} largest radii" if args.face_zone is None else
                     f"{args.face_zone * 1e3:g} mm") +
                  f" of the impacted face (the specimen leaving the driven layer: "
                  f"'face separation', with the velocity of the rest relative to the layer); "
