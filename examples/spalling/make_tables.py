@@ -78,6 +78,7 @@ def main(argv=None):
         source = f"C0 = sqrt(E / rho) = {c0:.1f} m/s"
     print(f"E = {E:.4g} Pa, rho = {a.rho:g} kg/m3, {source}")
     length = SPECIMEN["length"]
+    Path(a.outdir).mkdir(parents=True, exist_ok=True)
     for test, (p, tau_r, tau_d) in pulses(a.pulse, E, c0).items():
         ex = EXPERIMENTS[test]
         edot = sl.strain_rate_estimate(p, tau_r, tau_d, E)

@@ -394,10 +394,11 @@ def test_pulse_rupture_1d_is_elastic_rupture_1d_for_the_triangle():
 
 
 def test_shipped_tables_are_those_make_tables_writes(tmp_path):
+    out = tmp_path / "new"           # a folder that does not exist yet
     subprocess.run([sys.executable, str(EXAMPLE / "make_tables.py"), "--outdir",
-                    str(tmp_path)], check=True, capture_output=True)
+                    str(out)], check=True, capture_output=True)
     for test in ("BE16", "BE12"):
-        assert (tmp_path / f"{test}.table").read_text() == (EXAMPLE /
+        assert (out / f"{test}.table").read_text() == (EXAMPLE /
                                                              f"{test}.table").read_text()
 
 
