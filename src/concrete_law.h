@@ -93,29 +93,99 @@ struct LinkNormalState {
   bool broken = false;
 };
 
-// Tensile force N (positive in tension) of a link at extension u = D - D0 for the current
-// tensile strength force TS = T S. Updates the state: onset at u_e = TS/Kn, linear softening
-// to zero at u_r = (1 + zeta) u_e, secant unloading to the origin, rupture for u >= u_r.
+// Softening shapes of the normal law after rupture onset (Section 3). LINEAR is the paper's:
+// N falls linearly from T S at u_e to 0 at u_r = (1 + zeta) u_e. EXPONENTIAL (an option, as in
+// YADE's CPM): N = T S exp(-(u_max - u_e) / (zeta u_e)), zeta the ductility ratio; the link
+// breaks when its envelope has fallen to EXP_RESIDUAL T S, at u_r = u_e (1 + zeta ln(1/EXP_RESIDUAL)).
+enum class Softening { LINEAR = 0, EXPONENTIAL = 1 };
+constexpr double EXP_RESIDUAL = 0.01;
+
+struct NormalLaw {
+  Softening shape = Softening::LINEAR;
+  double zeta = 0.0;
+
+  // u_r / u_e
+  double rupture_ratio() const
+  {
+    return shape == Softening::LINEAR ? 1.0 + zeta : 1.0 - zeta * std::log(EXP_RESIDUAL);
+  }
+
+  // the envelope N_env(u_max) for u_e <= u_max < u_r, strength force TS
+  double envelope(double u_max, double u_e, double TS) const
+  {
+    if (zeta <= 0.0) return TS;
+    if (shape == Softening::LINEAR) {
+      const double u_r = (1.0 + zeta) * u_e;
+      return TS * (u_r - u_max) / (u_r - u_e);
+    }
+    return TS * std::exp(-(u_max - u_e) / (zeta * u_e));
+  }
+
+  // Tensile force N (positive in tension) of a link at extension u = D - D0 for the current
+  // tensile strength force TS = T S. Updates the state: onset at u_e = TS/Kn, softening along
+  // the envelope to rupture at u_r, secant unloading to the origin; compression (u <= 0) acts
+  // with full Kn whatever the damage.
+  double force(double u, double Kn, double TS, LinkNormalState &st) const
+  {
+    if (st.broken) return 0.0;
+    if (u <= 0.0) return Kn * u;    // compression: full stiffness, no limit
+    if (!st.softening) {
+      if (Kn * u < TS) return Kn * u;
+      st.softening = true;
+      st.strength = TS;
+      st.u_max = u;
+    }
+    const double u_e = st.strength / Kn;
+    if (u > st.u_max) st.u_max = u;
+    if (st.u_max >= rupture_ratio() * u_e) {
+      st.broken = true;
+      return 0.0;
+    }
+    // envelope value at the largest extension, then the secant through the origin
+    return envelope(st.u_max, u_e, st.strength) * (u / st.u_max);
+  }
+
+  // Softening damage D = 1 - N_env(u_max) / (T S): 0 before and at onset, 1 at rupture (for
+  // linear softening (u_max - u_e) / (u_r - u_e)).
+  double damage(const LinkNormalState &st, double Kn) const
+  {
+    if (st.broken) return 1.0;
+    if (!st.softening || st.strength <= 0.0) return 0.0;
+    return 1.0 - envelope(st.u_max, st.strength / Kn, st.strength) / st.strength;
+  }
+
+  // Energy dissipated by a link whose largest extension after onset is u_max (strength TS fixed
+  // at onset): the area under the envelope up to u_max less the elastic energy that the secant
+  // to the origin still holds, 0.5 N_env u_max; once broken, the whole area to u_r.
+  double dissipation(double u_max, double Kn, double TS) const
+  {
+    if (TS <= 0.0 || u_max <= 0.0) return 0.0;
+    const double u_e = TS / Kn;
+    const double u_r = rupture_ratio() * u_e;
+    const double u = u_max < u_r ? u_max : u_r;
+    double area = 0.5 * TS * u_e;
+    if (zeta > 0.0 && u > u_e) {
+      if (shape == Softening::LINEAR)
+        area += 0.5 * (TS + envelope(u, u_e, TS)) * (u - u_e);
+      else
+        area += TS * zeta * u_e * (1.0 - std::exp(-(u - u_e) / (zeta * u_e)));
+    }
+    if (u_max >= u_r) return area;
+    return area - 0.5 * envelope(u_max, u_e, TS) * u_max;
+  }
+
+  // Energy per link dissipated from onset to rupture, the link's fracture work, 0.5 TS u_e plus
+  // the area under the softening branch
+  double fracture_work(double Kn, double TS) const
+  {
+    return dissipation(rupture_ratio() * TS / Kn, Kn, TS);
+  }
+};
+
+// The paper's law (linear softening) as a function, as Section 3 writes it.
 inline double link_normal_force(double u, double Kn, double TS, double zeta, LinkNormalState &st)
 {
-  if (st.broken) return 0.0;
-  if (u <= 0.0) return Kn * u;    // compression: full stiffness, no limit
-  if (!st.softening) {
-    if (Kn * u < TS) return Kn * u;
-    st.softening = true;
-    st.strength = TS;
-    st.u_max = u;
-  }
-  const double u_e = st.strength / Kn;
-  const double u_r = (1.0 + zeta) * u_e;
-  if (u > st.u_max) st.u_max = u;
-  if (st.u_max >= u_r) {
-    st.broken = true;
-    return 0.0;
-  }
-  // envelope value at the largest extension, then the secant through the origin
-  const double N_env = zeta > 0.0 ? st.strength * (u_r - st.u_max) / (u_r - u_e) : st.strength;
-  return N_env * (u / st.u_max);
+  return NormalLaw{Softening::LINEAR, zeta}.force(u, Kn, TS, st);
 }
 
 /* ---------------------------------------------------------------------
@@ -166,17 +236,11 @@ inline bool shear_reaches_cap(const Vec3 &trial, double Fs_max)
    Dissipated energy (for the energy balance of a run)
 ------------------------------------------------------------------------ */
 
-// Energy dissipated by a link whose largest extension after onset is u_max (strength force
-// TS fixed at onset): the area under the envelope up to u_max less the elastic energy that
-// the secant to the origin still holds, 0.5 (TS u_max - N_env u_e); 0.5 TS u_r once broken.
+// Energy dissipated by the paper's linear softening (NormalLaw::dissipation): 0.5 (TS u_max -
+// N_env u_e) before rupture, 0.5 TS u_r once broken.
 inline double softening_dissipation(double u_max, double Kn, double TS, double zeta)
 {
-  if (TS <= 0.0 || u_max <= 0.0) return 0.0;
-  const double u_e = TS / Kn;
-  const double u_r = (1.0 + zeta) * u_e;
-  if (u_max >= u_r) return 0.5 * TS * u_r;
-  const double N_env = TS * (u_r - u_max) / (u_r - u_e);
-  return 0.5 * (TS * u_max - N_env * u_e);
+  return NormalLaw{Softening::LINEAR, zeta}.dissipation(u_max, Kn, TS);
 }
 
 // Energy released by the return to the shear cap of Eq. 6 (friction and sliding): the elastic
@@ -216,6 +280,30 @@ constexpr double link_shear_cap(double c, double surface, double N, double tan_p
   return c * surface - N * tan_phi_i;
 }
 
+// The shear cap of a link with the options beyond the paper (Section 3, "compression like
+// concrete"):
+// - damage_coupled: the cohesion falls with the link's softening damage, c (1 - D);
+// - sigma_sat > 0: the friction saturates in compression, Fn tan(phi_i) becomes
+//   tan(phi_i) Fs_sat ln(1 + Fn / Fs_sat) with Fs_sat = sigma_sat S (the same slope at Fn = 0,
+//   a logarithmic growth beyond Fs_sat); in tension (Fn < 0) the cap stays the paper's line.
+// With both off it is link_shear_cap.
+struct ShearCap {
+  double tan_phi = 0.0;
+  bool damage_coupled = false;
+  double sigma_sat = 0.0;
+
+  double cap(double c, double surface, double N, double D) const
+  {
+    const double cohesion = damage_coupled ? c * surface * (1.0 - D) : c * surface;
+    const double Fn = -N;
+    if (sigma_sat > 0.0 && Fn > 0.0) {
+      const double Fsat = sigma_sat * surface;
+      return cohesion + tan_phi * Fsat * std::log1p(Fn / Fsat);
+    }
+    return cohesion + Fn * tan_phi;
+  }
+};
+
 // Cap of a contact: max(Fn, 0) tan(phi_c).
 constexpr double contact_shear_cap(double N, double tan_phi_c)
 {
@@ -228,9 +316,13 @@ constexpr double contact_normal_force(double D, double D_ref, double Kn)
   return D < D_ref ? Kn * (D - D_ref) : 0.0;
 }
 
-// Reference distance of a contact: min(D0, Ra + Rb) for a broken link, Ra + Rb otherwise.
-constexpr double contact_reference_distance(double radius_sum, bool was_linked, double D0)
+// Reference distance of a contact: min(D0, Ra + Rb) for a broken link, Ra + Rb otherwise. With
+// reclose (an option beyond the paper) a broken link resists compression from its own D0, as a
+// damaged link of YADE's CPM does: then D_ref = D0, also where D0 > Ra + Rb.
+constexpr double contact_reference_distance(double radius_sum, bool was_linked, double D0,
+                                            bool reclose = false)
 {
+  if (was_linked && reclose) return D0;
   return was_linked && D0 < radius_sum ? D0 : radius_sum;
 }
 

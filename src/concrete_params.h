@@ -25,18 +25,89 @@ struct ParameterError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The keywords of a material, in the order of MaterialParameters' fields.
-inline const std::array<const char *, 10> &parameter_keywords()
+// How a keyword's value is written: a number, yes|no (1|0), or a softening shape
+// (linear|exponential: 0|1).
+enum class ParameterKind { NUMBER, YES_NO, SOFTENING };
+
+// A keyword of a material. The first ten are the paper's coefficients and must be given; the
+// options of the link law beyond the paper default to the paper's model; the conditions of a
+// calibration (gamma, shear_rupture, rotation, links_per_element) default to "not stated"
+// (fallback below zero, or zero for links_per_element) and are checked by the pair style.
+struct ParameterKeyword {
+  const char *name;
+  bool required;
+  double fallback;
+  ParameterKind kind;
+};
+
+// indices of the keywords in MaterialParameters::value
+enum ParameterIndex {
+  P_E,
+  P_NU,
+  P_ALPHA,
+  P_BETA,
+  P_CHI,
+  P_T,
+  P_C,
+  P_PHI_I,
+  P_PHI_C,
+  P_ZETA,
+  P_SOFTENING,
+  P_COHESION_DAMAGE,
+  P_RECLOSE,
+  P_SIGMA_SAT,
+  P_GAMMA,
+  P_SHEAR_RUPTURE,
+  P_ROTATION,
+  P_LINKS_PER_ELEMENT,
+  NPARAMETERS
+};
+// the first optional keyword
+constexpr int NREQUIRED = P_SOFTENING;
+
+inline const std::array<ParameterKeyword, NPARAMETERS> &parameter_table()
 {
-  static const std::array<const char *, 10> names = {"E", "nu", "alpha", "beta",  "chi",
-                                                     "T", "c",  "phi_i", "phi_c", "zeta"};
+  using K = ParameterKind;
+  static const std::array<ParameterKeyword, NPARAMETERS> table = {{
+      {"E", true, 0.0, K::NUMBER},
+      {"nu", true, 0.0, K::NUMBER},
+      {"alpha", true, 0.0, K::NUMBER},
+      {"beta", true, 0.0, K::NUMBER},
+      {"chi", true, 0.0, K::NUMBER},
+      {"T", true, 0.0, K::NUMBER},
+      {"c", true, 0.0, K::NUMBER},
+      {"phi_i", true, 0.0, K::NUMBER},
+      {"phi_c", true, 0.0, K::NUMBER},
+      {"zeta", true, 0.0, K::NUMBER},
+      {"softening", false, 0.0, K::SOFTENING},
+      {"cohesion_damage", false, 0.0, K::YES_NO},
+      {"reclose", false, 0.0, K::YES_NO},
+      {"sigma_sat", false, 0.0, K::NUMBER},
+      {"gamma", false, -1.0, K::NUMBER},
+      {"shear_rupture", false, -1.0, K::YES_NO},
+      {"rotation", false, -1.0, K::YES_NO},
+      {"links_per_element", false, 0.0, K::NUMBER},
+  }};
+  return table;
+}
+
+// The names of all keywords, in the order of MaterialParameters' fields.
+inline std::vector<const char *> parameter_keywords()
+{
+  std::vector<const char *> names;
+  for (const auto &k : parameter_table()) names.push_back(k.name);
   return names;
 }
 
-// Values of the keywords, SI units, angles in degrees; set[k] tells whether keyword k was given.
+// Values of the keywords, SI units, angles in degrees, yes|no as 1|0; set[k] tells whether
+// keyword k was given. Optional keywords not given hold their fallback.
 struct MaterialParameters {
-  std::array<double, 10> value{};
-  std::array<bool, 10> set{};
+  std::array<double, NPARAMETERS> value{};
+  std::array<bool, NPARAMETERS> set{};
+  MaterialParameters()
+  {
+    for (int k = 0; k < NPARAMETERS; k++) value[k] = parameter_table()[k].fallback;
+  }
 };
 
 // Parses a number; the whole token must be a finite number.
@@ -51,15 +122,32 @@ inline double parse_number(const std::string &token, const std::string &where)
   return v;
 }
 
+// Parses the value of a keyword of the given kind.
+inline double parse_value(ParameterKind kind, const std::string &token, const std::string &where)
+{
+  switch (kind) {
+    case ParameterKind::YES_NO:
+      if (token == "yes") return 1.0;
+      if (token == "no") return 0.0;
+      throw ParameterError(where + ": '" + token + "' must be 'yes' or 'no'");
+    case ParameterKind::SOFTENING:
+      if (token == "linear") return 0.0;
+      if (token == "exponential") return 1.0;
+      throw ParameterError(where + ": '" + token + "' must be 'linear' or 'exponential'");
+    default:
+      return parse_number(token, where);
+  }
+}
+
 // Sets one keyword; where names the place for messages ("file:line" or "pair_coeff").
 inline void set_parameter(MaterialParameters &p, const std::string &key, const std::string &value,
                           const std::string &where)
 {
-  const auto &names = parameter_keywords();
-  for (std::size_t k = 0; k < names.size(); k++) {
-    if (key == names[k]) {
+  const auto &table = parameter_table();
+  for (std::size_t k = 0; k < table.size(); k++) {
+    if (key == table[k].name) {
       if (p.set[k]) throw ParameterError(where + ": keyword '" + key + "' given twice");
-      p.value[k] = parse_number(value, where + ": value of '" + key + "'");
+      p.value[k] = parse_value(table[k].kind, value, where + ": value of '" + key + "'");
       p.set[k] = true;
       return;
     }
@@ -78,13 +166,14 @@ inline void apply_overrides(MaterialParameters &p, const MaterialParameters &ove
     }
 }
 
-// Throws if a keyword is missing.
+// Throws if a required keyword is missing.
 inline void require_all(const MaterialParameters &p, const std::string &where)
 {
-  const auto &names = parameter_keywords();
+  const auto &table = parameter_table();
   std::string missing;
-  for (std::size_t k = 0; k < names.size(); k++)
-    if (!p.set[k]) missing += std::string(missing.empty() ? "" : ", ") + names[k];
+  for (std::size_t k = 0; k < table.size(); k++)
+    if (table[k].required && !p.set[k])
+      missing += std::string(missing.empty() ? "" : ", ") + table[k].name;
   if (!missing.empty()) throw ParameterError(where + ": missing coefficient(s): " + missing);
 }
 

@@ -18,13 +18,18 @@ using namespace FixConst;
 /* ---------------------------------------------------------------------- */
 
 FixDampingLocal::FixDampingLocal(LAMMPS *lmp, int narg, char **arg) :
-    Fix(lmp, narg, arg), lambda(0.0), work_local(0.0)
+    Fix(lmp, narg, arg), lambda(0.0), torque(1), work_local(0.0)
 {
-  if (narg != 4)
+  if (narg != 4 && narg != 6)
     error->all(FLERR,
-               "Fix damping/local expects one argument, the damping coefficient: fix ID group "
-               "damping/local lambda");
+               "Fix damping/local expects the damping coefficient and optionally 'torque yes|no': "
+               "fix ID group damping/local lambda [torque yes|no]");
   lambda = utils::numeric(FLERR, arg[3], false, lmp);
+  if (narg == 6) {
+    if (strcmp(arg[4], "torque") != 0)
+      error->all(FLERR, "Fix damping/local: unknown keyword '{}' (expected 'torque')", arg[4]);
+    torque = utils::logical(FLERR, arg[5], false, lmp);
+  }
   try {
     ConcreteDEM::check_damping_coefficient(lambda, "Fix damping/local");
   } catch (ConcreteDEM::ParameterError &e) {
@@ -79,6 +84,19 @@ void FixDampingLocal::post_force(int /*vflag*/)
       const double damped = ConcreteDEM::local_damping(f[i][d], v[i][d], lambda);
       power += (damped - f[i][d]) * v[i][d];
       f[i][d] = damped;
+    }
+  }
+  // the torques against the spins, likewise: quasi-static runs with rotations ring otherwise
+  if (torque && atom->torque_flag && atom->omega_flag) {
+    double **t = atom->torque;
+    double **omega = atom->omega;
+    for (int i = 0; i < nlocal; i++) {
+      if (!(mask[i] & groupbit)) continue;
+      for (int d = 0; d < 3; d++) {
+        const double damped = ConcreteDEM::local_damping(t[i][d], omega[i][d], lambda);
+        power += (damped - t[i][d]) * omega[i][d];
+        t[i][d] = damped;
+      }
     }
   }
   // setup repeats the forces of the last step: no work is done then

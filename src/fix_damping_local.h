@@ -29,6 +29,7 @@ class FixDampingLocal : public Fix {
 
  private:
   double lambda;        // damping coefficient, 0 <= lambda < 1
+  int torque;           // 1: the torques are damped against the spins too
   double work_local;    // work of the damping forces on this rank's atoms since the fix began
 };
 

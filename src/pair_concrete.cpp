@@ -49,6 +49,8 @@ static constexpr double ROTATIONAL_WEIGHT = 2.5;
 static constexpr double TAU_LINKS = 3.0;
 // an element that moves more than this fraction of the smallest radius in one step: unstable
 static constexpr double UNSTABLE_STEP = 0.1;
+// links per element of an assembly that differ more from a parameter file's: a warning
+static constexpr double LINKS_PER_ELEMENT_TOLERANCE = 0.05;
 
 using Link = FixConcreteLinks::Link;
 
@@ -68,7 +70,8 @@ static constexpr double DEG2RAD = PI / 180.0;
 
 PairConcrete::PairConcrete(LAMMPS *lmp) :
     Pair(lmp), gamma(1.0), links_setup(1), rate_kind(RATE_NONE), rate_tau(-1.0), rate_cohesion(0),
-    tau(0.0), shear_rupture(0), coeffs(nullptr), kn_scale(nullptr), ratio(nullptr),
+    tau(0.0), shear_rupture(0), shear_rupture_given(0), rotation_given(0),
+    coeff_source("pair_coeff"), coeffs(nullptr), kn_scale(nullptr), ratio(nullptr),
     tan_phi_i(nullptr), tan_phi_c(nullptr), rotation(0), maxrad(0.0), dt_critical(0.0),
     links(nullptr), candidates_built(-1), reverse_mode(REVERSE_FORCES), stiffness(nullptr)
 {
@@ -143,6 +146,8 @@ void PairConcrete::settings(int narg, char **arg)
 
   links_setup = 1;
   rotation = 0;
+  rotation_given = 0;
+  shear_rupture_given = 0;
   rate_kind = RATE_NONE;
   rate_tau = -1.0;
   rate_cohesion = 0;
@@ -159,6 +164,7 @@ void PairConcrete::settings(int narg, char **arg)
         rotation = 0;
       else
         error->all(FLERR, "Pair style concrete: rotation '{}' must be 'no' or 'yes'", val);
+      rotation_given = 1;
       iarg += 2;
     } else if (key == "shear_rupture") {
       if (iarg + 2 > narg)
@@ -170,6 +176,7 @@ void PairConcrete::settings(int narg, char **arg)
         shear_rupture = 0;
       else
         error->all(FLERR, "Pair style concrete: shear_rupture '{}' must be 'no' or 'yes'", val);
+      shear_rupture_given = 1;
       iarg += 2;
     } else if (key == "links") {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style concrete links", error);
@@ -212,6 +219,11 @@ void PairConcrete::settings(int narg, char **arg)
           if (strcmp(arg[iarg + 1], "auto") == 0) {
             rate_tau = -1.0;
           } else {
+            if (!utils::is_double(arg[iarg + 1]))
+              error->all(FLERR,
+                         "Pair style concrete: rate {} tau '{}' must be a time (s, >= 0) or "
+                         "'auto'",
+                         kind, arg[iarg + 1]);
             rate_tau = utils::numeric(FLERR, arg[iarg + 1], false, lmp);
             if (rate_tau < 0.0)
               error->all(FLERR, "Pair style concrete: rate {} tau = {} must be >= 0 (or auto)",
@@ -304,10 +316,13 @@ void PairConcrete::coeff(int narg, char **arg)
   }
 
   Coeffs c;
-  double *field[] = {&c.E, &c.nu, &c.alpha, &c.beta,  &c.chi,
-                     &c.T, &c.c,  &c.phi_i, &c.phi_c, &c.zeta};
-  for (int k = 0; k < 10; k++) *field[k] = p.value[k];
+  double *field[NPARAMETERS] = {
+      &c.E,       &c.nu,        &c.alpha, &c.beta,          &c.chi,       &c.T,
+      &c.c,       &c.phi_i,     &c.phi_c, &c.zeta,          &c.softening, &c.cohesion_damage,
+      &c.reclose, &c.sigma_sat, &c.gamma, &c.shear_rupture, &c.rotation,  &c.links_per_element};
+  for (int k = 0; k < NPARAMETERS; k++) *field[k] = p.value[k];
   check_coeffs(c, where);
+  coeff_source = where;
 
   int count = 0;
   for (int i = ilo; i <= ihi; i++) {
@@ -344,6 +359,87 @@ void PairConcrete::check_coeffs(const Coeffs &c, const std::string &where)
   if (c.phi_c < 0.0 || c.phi_c >= 90.0)
     error->all(FLERR, "Pair style concrete ({}): phi_c = {} must lie in [0, 90) degrees", where,
                c.phi_c);
+  if (c.sigma_sat < 0.0)
+    error->all(FLERR, "Pair style concrete ({}): sigma_sat = {} must be >= 0 (0: off)", where,
+               c.sigma_sat);
+  if (c.gamma >= 0.0 && c.gamma < 1.0)
+    error->all(FLERR, "Pair style concrete ({}): gamma = {} must be >= 1", where, c.gamma);
+  if (c.links_per_element < 0.0)
+    error->all(FLERR, "Pair style concrete ({}): links_per_element = {} must be > 0", where,
+               c.links_per_element);
+}
+
+/* ----------------------------------------------------------------------
+   the conditions a parameter file states (gamma, shear_rupture, rotation) apply where the
+   pair_style line is silent; a setting given there that differs is an error
+------------------------------------------------------------------------- */
+
+void PairConcrete::apply_conditions()
+{
+  static const char *names[3] = {"gamma", "shear_rupture", "rotation"};
+  double stated[3] = {-1.0, -1.0, -1.0};
+  for (int i = 1; i <= atom->ntypes; i++) {
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (!setflag[i][j]) continue;
+      const Coeffs &c = coeffs[i][j];
+      const double here[3] = {c.gamma, c.shear_rupture, c.rotation};
+      for (int m = 0; m < 3; m++) {
+        if (here[m] < 0.0) continue;
+        if (stated[m] >= 0.0 && stated[m] != here[m])
+          error->all(FLERR,
+                     "Pair style concrete: the coefficients of atom types {} {} state {} {}, "
+                     "those of another type pair {}: one pair style cannot meet both",
+                     i, j, names[m], here[m], stated[m]);
+        stated[m] = here[m];
+      }
+    }
+  }
+  const std::string &src = coeff_source;
+  if (stated[0] >= 0.0 && stated[0] != gamma)
+    error->all(FLERR,
+               "Pair style concrete: {} was calibrated with gamma {}, but the pair style has "
+               "gamma {}: use 'pair_style concrete gamma {}' or recalibrate (tools/calibrate.py)",
+               src, stated[0], gamma, stated[0]);
+  if (stated[1] >= 0.0) {
+    const int want = stated[1] > 0.5;
+    if (shear_rupture_given && shear_rupture != want)
+      error->all(FLERR,
+                 "Pair style concrete: {} was calibrated with shear_rupture {}, but the pair "
+                 "style has shear_rupture {}: drop the keyword or recalibrate",
+                 src, want ? "yes" : "no", shear_rupture ? "yes" : "no");
+    shear_rupture = want;
+  }
+  if (stated[2] >= 0.0) {
+    const int want = stated[2] > 0.5;
+    if (rotation_given && rotation != want)
+      error->all(FLERR,
+                 "Pair style concrete: {} was calibrated with rotation {}, but the pair style "
+                 "has rotation {}: drop the keyword or recalibrate",
+                 src, want ? "yes" : "no", rotation ? "yes" : "no");
+    rotation = want;
+  }
+}
+
+/* ----------------------------------------------------------------------
+   a file calibrated on an assembly with another number of links per element does not give
+   its E, ft and fc here: warn (5 %)
+------------------------------------------------------------------------- */
+
+void PairConcrete::check_links_per_element(double links_created)
+{
+  double stated = 0.0;
+  for (int i = 1; i <= atom->ntypes; i++)
+    for (int j = i; j <= atom->ntypes; j++)
+      if (setflag[i][j] && coeffs[i][j].links_per_element > 0.0)
+        stated = coeffs[i][j].links_per_element;
+  if (stated <= 0.0 || atom->natoms <= 0) return;
+  const double here = 2.0 * links_created / static_cast<double>(atom->natoms);
+  if (comm->me == 0 && fabs(here - stated) > LINKS_PER_ELEMENT_TOLERANCE * stated)
+    error->warning(FLERR,
+                   "Pair style concrete: {:.2f} links per element here, {:.2f} in the assembly "
+                   "that {} was calibrated on ({:+.1f} %): its E, ft and fc do not transfer; "
+                   "measure them with tools/uniaxial_test.py or recalibrate",
+                   here, stated, coeff_source, 100.0 * (here / stated - 1.0));
 }
 
 /* ---------------------------------------------------------------------- */
@@ -376,6 +472,9 @@ void PairConcrete::init_style()
   double onemax = 0.0;
   for (int i = 0; i < atom->nlocal; i++) onemax = MAX(onemax, atom->radius[i]);
   MPI_Allreduce(&onemax, &maxrad, 1, MPI_DOUBLE, MPI_MAX, world);
+
+  // the conditions of the parameter files (gamma, shear_rupture, rotation)
+  apply_conditions();
 
   if (rotation && (!atom->omega_flag || !atom->torque_flag))
     error->all(FLERR,
@@ -436,6 +535,23 @@ double PairConcrete::init_one(int i, int j)
   tan_phi_c[i][j] = tan_phi_c[j][i] = tan(c.phi_c * DEG2RAD);
   coeffs[j][i] = c;
 
+  // the sub-models of the law, chosen once
+  ntypes1 = atom->ntypes + 1;
+  const std::size_t nlaw = static_cast<std::size_t>(ntypes1) * ntypes1;
+  if (normal_law.size() != nlaw) {
+    normal_law.assign(nlaw, NormalLaw());
+    shear_cap.assign(nlaw, ShearCap());
+    reclose.assign(nlaw, 0);
+  }
+  const NormalLaw nl{c.softening > 0.5 ? Softening::EXPONENTIAL : Softening::LINEAR, c.zeta};
+  const ShearCap sc{tan_phi_i[i][j], c.cohesion_damage > 0.5, c.sigma_sat};
+  for (const std::size_t m :
+       {static_cast<std::size_t>(i) * ntypes1 + j, static_cast<std::size_t>(j) * ntypes1 + i}) {
+    normal_law[m] = nl;
+    shear_cap[m] = sc;
+    reclose[m] = c.reclose > 0.5;
+  }
+
   // the communication cutoff must hold the longest link: its partner must be a ghost atom
   const double cut = gamma * 2.0 * maxrad;
   return cut > 0.0 ? cut : 1.0e-10;
@@ -486,6 +602,7 @@ void PairConcrete::create_links_if_requested()
   if (comm->me == 0)
     utils::logmesg(lmp, "pair concrete: created {:.0f} links (gamma = {})\n", counts[LINKS_CREATED],
                    gamma);
+  check_links_per_element(counts[LINKS_CREATED]);
 }
 
 /* ----------------------------------------------------------------------
@@ -619,6 +736,8 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       const Vec3 n = (1.0 / D) * dx;
       const int jt = type[j];
       const Coeffs &cf = coeffs[it][jt];
+      const std::size_t law = static_cast<std::size_t>(it) * ntypes1 + jt;
+      const NormalLaw &normal = normal_law[law];
       const double S = interaction_surface(radius[i], radius[j]);
       const double rsum = radius[i] + radius[j];
 
@@ -660,10 +779,10 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           }
         }
         const double u_max_before = st.u_max, strength_before = st.strength;
-        N = link_normal_force(u, Kn, TS * dif, cf.zeta, st);
+        N = normal.force(u, Kn, TS * dif, st);
         if (st.softening)
-          dissipated_damage = softening_dissipation(st.u_max, Kn, st.strength, cf.zeta) -
-              softening_dissipation(u_max_before, Kn, strength_before, cf.zeta);
+          dissipated_damage = normal.dissipation(st.u_max, Kn, st.strength) -
+              normal.dissipation(u_max_before, Kn, strength_before);
         if (st.broken) {
           // tensile rupture: the shear spring lets go
           breaks = true;
@@ -672,7 +791,9 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         } else {
           state = st.softening ? FixConcreteLinks::SOFTENING : FixConcreteLinks::INTACT;
           const double cohesion = cohesion_rated ? cf.c * dif : cf.c;
-          const double cap = link_shear_cap(cohesion, S, N, tan_phi_i[it][jt]);
+          const ShearCap &shear = shear_cap[law];
+          const double D = shear.damage_coupled ? normal.damage(st, Kn) : 0.0;
+          const double cap = shear.cap(cohesion, S, N, D);
           const Vec3 trial = trial_shear(Fs, n, dt_shear * vt, Ks);
           if (rupture_on && advance && shear_reaches_cap(trial, cap)) {
             // shear rupture: the link's elastic energy is released, a contact takes over
@@ -690,7 +811,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       if (state == FixConcreteLinks::BROKEN || state == FixConcreteLinks::CONTACT) {
         // contact only (Section 4); a broken link keeps the reference min(D0, Ra + Rb)
         const double Dref =
-            contact_reference_distance(rsum, state == FixConcreteLinks::BROKEN, l.d0);
+            contact_reference_distance(rsum, state == FixConcreteLinks::BROKEN, l.d0, reclose[law]);
         const double Kn = kn_scale[it][jt] * S / Dref;
         const double Ks = ratio[it][jt] * Kn;
         N = contact_normal_force(D, Dref, Kn);
@@ -943,7 +1064,9 @@ void PairConcrete::estimate_critical_timestep()
       const double rsum = radius[i] + radius[j];
       double dref = l.d0;
       if (l.state == FixConcreteLinks::BROKEN || l.state == FixConcreteLinks::CONTACT) {
-        dref = contact_reference_distance(rsum, l.state == FixConcreteLinks::BROKEN, l.d0);
+        const int m = type[i] * ntypes1 + type[j];
+        dref =
+            contact_reference_distance(rsum, l.state == FixConcreteLinks::BROKEN, l.d0, reclose[m]);
         if (D >= dref) continue;    // not touching
       }
       const int it = type[i], jt = type[j];
@@ -975,7 +1098,7 @@ void PairConcrete::estimate_critical_timestep()
     utils::logmesg(
         lmp, "pair concrete: critical time step estimate {:.6g}, time step {:.6g} = {:.3g} of it\n",
         dt_critical, dt, dt / dt_critical);
-    if (dt > DT_FRACTION * dt_critical)
+    if (dt > DT_FRACTION * dt_critical * (1.0 + 1.0e-6))
       error->warning(FLERR,
                      "Pair style concrete: time step {:.6g} exceeds {} of the critical time step "
                      "estimate {:.6g}; the run may be unstable",
@@ -1087,11 +1210,12 @@ void PairConcrete::link_view(int i, int k, LinkView &view)
     st.u_max = l.umax;
     st.strength = l.strength;
     st.softening = true;
-    view.N = link_normal_force(view.D - l.d0, kn_scale[it][jt] * S / l.d0, l.strength,
-                               coeffs[it][jt].zeta, st);
+    view.N = normal_law[it * ntypes1 + jt].force(view.D - l.d0, kn_scale[it][jt] * S / l.d0,
+                                                 l.strength, st);
   } else {
     const bool was_linked = l.state == FixConcreteLinks::BROKEN;
-    const double Dref = contact_reference_distance(rsum, was_linked, l.d0);
+    const double Dref =
+        contact_reference_distance(rsum, was_linked, l.d0, reclose[it * ntypes1 + jt]);
     view.N = contact_normal_force(view.D, Dref, kn_scale[it][jt] * S / Dref);
     if (view.D < Dref) view.Kn = kn_scale[it][jt] * S / Dref;
   }

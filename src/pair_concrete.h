@@ -61,8 +61,14 @@ class PairConcrete : public Pair {
   class FixConcreteLinks *link_store() const { return links; }
 
   // the coefficients of one type pair, as the user gave them (SI units, angles in degrees)
+  // and the options of the link law beyond the paper (softening 0 linear, 1 exponential;
+  // cohesion_damage, reclose 0|1; sigma_sat in Pa, 0: off) and the conditions of the
+  // calibration the values come from (gamma, shear_rupture, rotation: < 0 not stated;
+  // links_per_element: 0 not stated)
   struct Coeffs {
     double E, nu, alpha, beta, chi, T, c, phi_i, phi_c, zeta;
+    double softening, cohesion_damage, reclose, sigma_sat;
+    double gamma, shear_rupture, rotation, links_per_element;
   };
 
  protected:
@@ -75,11 +81,19 @@ class PairConcrete : public Pair {
   ConcreteDEM::RateLaw rate;    // the rate law in use
   double tau;                   // time constant of the strain-rate filter in use (0: none)
   int shear_rupture;            // 1: a link whose shear force reaches its cap breaks
+  int shear_rupture_given;      // 1: shear_rupture was on the pair_style line
+  int rotation_given;           // 1: rotation was on the pair_style line
+  std::string coeff_source;     // the parameter file (or "pair_coeff") of the last pair_coeff
 
   Coeffs **coeffs;      // per type pair
   double **kn_scale;    // E (alpha + r) / (beta + chi r): Kn = kn_scale S / D0
   double **ratio;       // Ks / Kn
   double **tan_phi_i, **tan_phi_c;
+  // the sub-models of the law per type pair, [i * (ntypes + 1) + j], set by init_one
+  std::vector<ConcreteDEM::NormalLaw> normal_law;
+  std::vector<ConcreteDEM::ShearCap> shear_cap;
+  std::vector<char> reclose;
+  int ntypes1;    // ntypes + 1
 
   int rotation;          // 1: spin terms in the contact-point velocity, torques
   double maxrad;         // largest radius of all atoms at init
@@ -97,6 +111,8 @@ class PairConcrete : public Pair {
   void allocate();
   void check_coeffs(const Coeffs &, const std::string &where);
   void set_rate_law();
+  void apply_conditions();
+  void check_links_per_element(double links_created);
   void count_links_local(double *counts);
   void find_contact_candidates();
   void detect_contacts();

@@ -29,13 +29,13 @@ TEST(MacroMicro, RatioVanishesAtNuOneOverAlpha)
   EXPECT_LT(stiffness_ratio(0.3, {4.0, 1.0, 1.0}), 0.0);
 }
 
-class NormalLaw : public ::testing::Test {
+class LinearSoftening : public ::testing::Test {
  protected:
   const double Kn = 2.0e8, TS = 1.0e3, zeta = 2.0;
   const double u_e = TS / Kn, u_r = (1.0 + zeta) * TS / Kn;
 };
 
-TEST_F(NormalLaw, ElasticUpToStrengthThenLinearSofteningToRupture)
+TEST_F(LinearSoftening, ElasticUpToStrengthThenLinearSofteningToRupture)
 {
   LinkNormalState st;
   EXPECT_DOUBLE_EQ(link_normal_force(0.5 * u_e, Kn, TS, zeta, st), 0.5 * TS);
@@ -54,7 +54,7 @@ TEST_F(NormalLaw, ElasticUpToStrengthThenLinearSofteningToRupture)
   EXPECT_DOUBLE_EQ(link_normal_force(-u_e, Kn, TS, zeta, st), 0.0);
 }
 
-TEST_F(NormalLaw, UnloadingFollowsSecantAndReloadingDoesNotRecoverStrength)
+TEST_F(LinearSoftening, UnloadingFollowsSecantAndReloadingDoesNotRecoverStrength)
 {
   LinkNormalState st;
   const double u_m = u_e + 0.25 * (u_r - u_e);    // envelope at 0.75 TS
@@ -69,7 +69,7 @@ TEST_F(NormalLaw, UnloadingFollowsSecantAndReloadingDoesNotRecoverStrength)
   EXPECT_NEAR(link_normal_force(u_e + 0.5 * (u_r - u_e), Kn, TS, zeta, st), 0.5 * TS, 1e-9 * TS);
 }
 
-TEST_F(NormalLaw, BrittleLinkBreaksAtOnset)
+TEST_F(LinearSoftening, BrittleLinkBreaksAtOnset)
 {
   LinkNormalState st;
   EXPECT_DOUBLE_EQ(link_normal_force(0.99 * u_e, Kn, TS, 0.0, st), 0.99 * TS);
@@ -77,7 +77,7 @@ TEST_F(NormalLaw, BrittleLinkBreaksAtOnset)
   EXPECT_TRUE(st.broken);
 }
 
-TEST_F(NormalLaw, StrengthIsFrozenAtOnset)
+TEST_F(LinearSoftening, StrengthIsFrozenAtOnset)
 {
   LinkNormalState st;
   link_normal_force(1.01 * u_e, Kn, TS, zeta, st);
@@ -151,7 +151,7 @@ TEST(RateLaw, DiscreteStrainRate)
 
 // The energy dissipated by softening is the area under the envelope less the elastic energy
 // that the secant still holds: integrated here numerically along the envelope.
-TEST_F(NormalLaw, SofteningDissipationIsTheAreaAboveTheSecant)
+TEST_F(LinearSoftening, SofteningDissipationIsTheAreaAboveTheSecant)
 {
   EXPECT_EQ(softening_dissipation(0.0, Kn, TS, zeta), 0.0);    // before onset
   EXPECT_NEAR(softening_dissipation(u_e, Kn, TS, zeta), 0.0, 1e-12 * TS * u_e);
@@ -229,4 +229,137 @@ TEST(RateLaw, FilteredStrainRateRelaxesExponentially)
     EXPECT_NEAR(f, held * std::exp(-n * dt / tau), 1e-12);
   }
   EXPECT_EQ(filtered_strain_rate(3.0, 7.0, 1.0), 7.0);
+}
+
+/* ---------------------------------------------------------------------
+   Options of the link law beyond the paper (SPEC Section 3, "compression like concrete")
+------------------------------------------------------------------------ */
+
+class SofteningShapes : public ::testing::Test {
+ protected:
+  const double Kn = 2.0e8, TS = 1.0e3, zeta = 4.0;
+  const double u_e = TS / Kn;
+  const NormalLaw linear{Softening::LINEAR, zeta};
+  const NormalLaw exponential{Softening::EXPONENTIAL, zeta};
+};
+
+TEST_F(SofteningShapes, LinearIsThePapersLaw)
+{
+  LinkNormalState a, b;
+  for (double x : {0.3, 1.0, 1.7, 2.5, 1.2, 3.9, 4.99, 5.01}) {
+    const double u = x * u_e;
+    EXPECT_DOUBLE_EQ(linear.force(u, Kn, TS, a), link_normal_force(u, Kn, TS, zeta, b));
+  }
+  EXPECT_TRUE(a.broken);
+  EXPECT_DOUBLE_EQ(linear.rupture_ratio(), 1.0 + zeta);
+}
+
+TEST_F(SofteningShapes, ExponentialEnvelopeDecaysOverZetaTimesOnsetExtension)
+{
+  LinkNormalState st;
+  EXPECT_DOUBLE_EQ(exponential.force(0.5 * u_e, Kn, TS, st), 0.5 * TS);
+  // one decay length past onset the envelope is T S / e
+  EXPECT_NEAR(exponential.force(u_e * (1.0 + zeta), Kn, TS, st), TS / M_E, 1e-9 * TS);
+  EXPECT_NEAR(exponential.damage(st, Kn), 1.0 - 1.0 / M_E, 1e-12);
+  // secant unloading: half the extension, half the force; compression at full stiffness
+  EXPECT_NEAR(exponential.force(0.5 * u_e * (1.0 + zeta), Kn, TS, st), 0.5 * TS / M_E, 1e-9 * TS);
+  EXPECT_DOUBLE_EQ(exponential.force(-u_e, Kn, TS, st), -Kn * u_e);
+  // rupture where the envelope reaches 1 % of T S: u_r = u_e (1 + zeta ln 100)
+  const double u_r = u_e * (1.0 + zeta * std::log(100.0));
+  EXPECT_NEAR(exponential.rupture_ratio() * u_e, u_r, 1e-12 * u_r);
+  EXPECT_GT(exponential.force(u_r * (1.0 - 1e-9), Kn, TS, st), 0.0099 * TS);
+  EXPECT_FALSE(st.broken);
+  EXPECT_DOUBLE_EQ(exponential.force(u_r * (1.0 + 1e-9), Kn, TS, st), 0.0);
+  EXPECT_TRUE(st.broken);
+  EXPECT_DOUBLE_EQ(exponential.damage(st, Kn), 1.0);
+}
+
+TEST_F(SofteningShapes, DamageIsZeroAtOnsetAndLinearInExtensionForLinearSoftening)
+{
+  LinkNormalState st;
+  linear.force(0.9 * u_e, Kn, TS, st);
+  EXPECT_EQ(linear.damage(st, Kn), 0.0);
+  linear.force(u_e, Kn, TS, st);
+  EXPECT_NEAR(linear.damage(st, Kn), 0.0, 1e-12);
+  linear.force(u_e * (1.0 + 0.25 * zeta), Kn, TS, st);    // a quarter of the way to u_r
+  EXPECT_NEAR(linear.damage(st, Kn), 0.25, 1e-12);
+  linear.force(0.1 * u_e, Kn, TS, st);    // unloading does not heal
+  EXPECT_NEAR(linear.damage(st, Kn), 0.25, 1e-12);
+}
+
+// the energy dissipated along a monotonic path, by quadrature of the force less the elastic
+// energy the secant still holds: the closed forms of dissipation() and fracture_work()
+static double dissipated_by_quadrature(const NormalLaw &law, double Kn, double TS, double u_end)
+{
+  LinkNormalState st;
+  const int n = 200000;
+  double work = 0.0, prev = 0.0;
+  for (int k = 1; k <= n; k++) {
+    const double u = u_end * k / n;
+    const double N = law.force(u, Kn, TS, st);
+    work += 0.5 * (prev + N) * (u_end / n);
+    prev = N;
+  }
+  return work - (st.broken ? 0.0 : 0.5 * prev * u_end);
+}
+
+TEST_F(SofteningShapes, DissipationAgreesWithTheWorkDoneOnTheLink)
+{
+  for (const NormalLaw *law : {&linear, &exponential}) {
+    for (double x : {2.0, 4.0, 9.0}) {
+      const double u = x * u_e;
+      EXPECT_NEAR(law->dissipation(u, Kn, TS), dissipated_by_quadrature(*law, Kn, TS, u),
+                  1e-4 * TS * u_e);
+    }
+  }
+  // fracture work: linear 0.5 T S u_r; exponential 0.5 T S u_e + T S zeta u_e (1 - 0.01)
+  EXPECT_NEAR(linear.fracture_work(Kn, TS), 0.5 * TS * (1.0 + zeta) * u_e, 1e-12 * TS * u_e);
+  EXPECT_NEAR(exponential.fracture_work(Kn, TS), TS * u_e * (0.5 + zeta * 0.99), 1e-9 * TS * u_e);
+  const double u_past = 1.01 * exponential.rupture_ratio() * u_e;
+  EXPECT_NEAR(dissipated_by_quadrature(exponential, Kn, TS, u_past),
+              exponential.fracture_work(Kn, TS), 2e-3 * TS * u_e);
+}
+
+TEST(ShearCapOptions, PapersCapWhenOptionsAreOff)
+{
+  const ShearCap cap{std::tan(30.0 * M_PI / 180.0), false, 0.0};
+  for (double N : {-500.0, 0.0, 200.0})
+    EXPECT_DOUBLE_EQ(cap.cap(1.0e6, 1e-5, N, 0.7), link_shear_cap(1.0e6, 1e-5, N, cap.tan_phi));
+}
+
+TEST(ShearCapOptions, CohesionFallsWithDamage)
+{
+  const double t = 0.8, c = 2.0e6, S = 1e-5;
+  const ShearCap cap{t, true, 0.0};
+  EXPECT_NEAR(cap.cap(c, S, -100.0, 0.0), 20.0 + 100.0 * t, 1e-9);
+  EXPECT_NEAR(cap.cap(c, S, -100.0, 0.25), 15.0 + 100.0 * t, 1e-9);
+  EXPECT_NEAR(cap.cap(c, S, -100.0, 1.0), 100.0 * t, 1e-9);    // friction only when broken
+}
+
+TEST(ShearCapOptions, FrictionSaturatesLogarithmicallyInCompression)
+{
+  const double t = 0.8, c = 2.0e6, S = 1e-5, sat = 10.0e6;
+  const ShearCap cap{t, false, sat};
+  const double Fsat = sat * S;    // 100 N
+  // at Fn = Fsat the friction part is tan(phi) Fsat ln 2; at 10 Fsat it is tan(phi) Fsat ln 11
+  EXPECT_NEAR(cap.cap(c, S, -Fsat, 0.0), c * S + t * Fsat * std::log(2.0), 1e-9);
+  EXPECT_NEAR(cap.cap(c, S, -10.0 * Fsat, 0.0), c * S + t * Fsat * std::log(11.0), 1e-9);
+  // the paper's slope tan(phi) at Fn = 0
+  const double h = 1e-6 * Fsat;
+  EXPECT_NEAR((cap.cap(c, S, -h, 0.0) - cap.cap(c, S, 0.0, 0.0)) / h, t, 1e-5);
+  // in tension the paper's line, down to its apex
+  EXPECT_DOUBLE_EQ(cap.cap(c, S, 10.0, 0.0), c * S - 10.0 * t);
+}
+
+TEST(Reclose, BrokenLinkResistsCompressionFromItsOwnD0)
+{
+  // D0 beyond Ra + Rb (gamma > 1): the paper's contact waits for the surfaces to touch
+  EXPECT_DOUBLE_EQ(contact_reference_distance(2e-3, true, 2.5e-3, false), 2e-3);
+  EXPECT_DOUBLE_EQ(contact_reference_distance(2e-3, true, 2.5e-3, true), 2.5e-3);
+  EXPECT_DOUBLE_EQ(contact_reference_distance(2e-3, true, 1.8e-3, true), 1.8e-3);
+  // never-linked pairs are not affected
+  EXPECT_DOUBLE_EQ(contact_reference_distance(2e-3, false, 2.5e-3, true), 2e-3);
+  // no tension
+  EXPECT_DOUBLE_EQ(contact_normal_force(2.6e-3, 2.5e-3, 1e8), 0.0);
+  EXPECT_NEAR(contact_normal_force(2.4e-3, 2.5e-3, 1e8), -1e8 * 1e-4, 1e-9);
 }

@@ -47,7 +47,7 @@ TEST(ParameterFile, ErrorsNameFileLineAndKeyword)
   EXPECT_NE(error_of(bad).find("bad.concrete:13"), std::string::npos) << error_of(bad);
   EXPECT_NE(error_of(bad).find("zeta"), std::string::npos);
 
-  EXPECT_NE(error_of(std::string(GOOD) + "gamma 1.5\n").find("unknown keyword 'gamma'"),
+  EXPECT_NE(error_of(std::string(GOOD) + "gama 1.5\n").find("unknown keyword 'gama'"),
             std::string::npos);
   EXPECT_NE(error_of(std::string(GOOD) + "E 31e9\n").find("given twice"), std::string::npos);
   EXPECT_NE(error_of("E 30e9\n").find("missing coefficient(s): nu, alpha"), std::string::npos);
@@ -63,10 +63,53 @@ TEST(ParameterFile, MissingFile)
 TEST(ParameterFile, OverridesReplaceOnlyTheGivenKeywords)
 {
   MaterialParameters p, o;
-  for (const char *k : parameter_keywords()) set_parameter(p, k, "1", "file");
+  for (int k = 0; k < NREQUIRED; k++) set_parameter(p, parameter_keywords()[k], "1", "file");
   set_parameter(o, "E", "40e9", "pair_coeff");
   apply_overrides(p, o);
   EXPECT_EQ(p.value[0], 40e9);
-  for (std::size_t k = 1; k < p.value.size(); k++) EXPECT_EQ(p.value[k], 1.0);
+  for (int k = 1; k < NREQUIRED; k++) EXPECT_EQ(p.value[k], 1.0);
   EXPECT_THROW(set_parameter(o, "E", "50e9", "pair_coeff"), ParameterError);    // twice
+}
+
+TEST(ParameterFile, OptionsDefaultToThePapersModel)
+{
+  const auto p = read_parameter_file(write_file("good.concrete", GOOD));
+  EXPECT_EQ(p.value[P_SOFTENING], 0.0);    // linear
+  EXPECT_EQ(p.value[P_COHESION_DAMAGE], 0.0);
+  EXPECT_EQ(p.value[P_RECLOSE], 0.0);
+  EXPECT_EQ(p.value[P_SIGMA_SAT], 0.0);
+  // conditions not stated
+  EXPECT_LT(p.value[P_GAMMA], 0.0);
+  EXPECT_LT(p.value[P_SHEAR_RUPTURE], 0.0);
+  EXPECT_LT(p.value[P_ROTATION], 0.0);
+  EXPECT_EQ(p.value[P_LINKS_PER_ELEMENT], 0.0);
+  EXPECT_FALSE(p.set[P_GAMMA]);
+}
+
+TEST(ParameterFile, ReadsOptionsAndConditionsInWords)
+{
+  const auto p = read_parameter_file(
+      write_file("options.concrete",
+                 std::string(GOOD) +
+                     "softening exponential\ncohesion_damage yes\nreclose no\nsigma_sat 20e6\n"
+                     "gamma 1.5\nshear_rupture no\nrotation yes\nlinks_per_element 13.17\n"));
+  EXPECT_EQ(p.value[P_SOFTENING], 1.0);
+  EXPECT_EQ(p.value[P_COHESION_DAMAGE], 1.0);
+  EXPECT_EQ(p.value[P_RECLOSE], 0.0);
+  EXPECT_TRUE(p.set[P_RECLOSE]);
+  EXPECT_DOUBLE_EQ(p.value[P_SIGMA_SAT], 20e6);
+  EXPECT_DOUBLE_EQ(p.value[P_GAMMA], 1.5);
+  EXPECT_EQ(p.value[P_SHEAR_RUPTURE], 0.0);
+  EXPECT_EQ(p.value[P_ROTATION], 1.0);
+  EXPECT_DOUBLE_EQ(p.value[P_LINKS_PER_ELEMENT], 13.17);
+}
+
+TEST(ParameterFile, BadWordsNameTheKeywordAndLine)
+{
+  const std::string e1 = error_of(std::string(GOOD) + "softening parabolic\n");
+  EXPECT_NE(e1.find("bad.concrete:14"), std::string::npos) << e1;
+  EXPECT_NE(e1.find("'linear' or 'exponential'"), std::string::npos) << e1;
+  const std::string e2 = error_of(std::string(GOOD) + "reclose 1\n");
+  EXPECT_NE(e2.find("value of 'reclose'"), std::string::npos) << e2;
+  EXPECT_NE(e2.find("'yes' or 'no'"), std::string::npos) << e2;
 }

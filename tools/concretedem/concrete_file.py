@@ -1,18 +1,31 @@
 """Reads and writes potentials/*.concrete parameter files for the Python tools.
 
 The format is the one of src/concrete_params.h, which LAMMPS uses: one `keyword value` pair per
-line, `#` starts a comment, each of the ten keywords exactly once. This reader follows the same
-rules and error messages (file:line) so that a file the tools accept is one LAMMPS accepts; the
-tests read the shipped files with both.
+line, `#` starts a comment, each of the ten keywords exactly once; the options of the link law
+beyond the paper and the conditions of the calibration at most once. This reader follows the
+same rules and error messages (file:line) so that a file the tools accept is one LAMMPS
+accepts; the tests read the shipped files with both.
 """
 
 from pathlib import Path
 
 KEYWORDS = ("E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c", "zeta")
+# options of the link law (pair_coeff keywords; absent: the paper's model) and their words
+LAW_OPTIONS = {"softening": ("linear", "exponential"), "cohesion_damage": ("yes", "no"),
+               "reclose": ("yes", "no"), "sigma_sat": None}
+# conditions of the calibration, checked by the pair style
+CONDITIONS = {"gamma": None, "shear_rupture": ("yes", "no"), "rotation": ("yes", "no"),
+              "links_per_element": None}
+
+
+def law_options(values):
+    """The pair_coeff keywords of the link-law options in values (a dict from
+    read_parameter_file), as one string: "softening exponential reclose yes", or ""."""
+    return " ".join(f"{k} {values[k]}" for k in LAW_OPTIONS if k in values)
 
 
 def read_parameter_file(path):
-    """dict keyword -> float; ValueError naming file:line for a bad line, an unknown or
+    """dict keyword -> float (words for the yes/no and softening keywords); ValueError naming file:line for a bad line, an unknown or
     repeated keyword, and naming the file for a missing keyword."""
     values = {}
     for number, raw in enumerate(Path(path).read_text().splitlines(), start=1):
@@ -23,10 +36,18 @@ def read_parameter_file(path):
         if len(words) != 2:
             raise ValueError(f"{where}: expected 'keyword value', got {raw.strip()!r}")
         key, text = words
-        if key not in KEYWORDS:
+        words_of = {**LAW_OPTIONS, **CONDITIONS}
+        if key not in KEYWORDS and key not in words_of:
             raise ValueError(f"{where}: unknown keyword '{key}'")
         if key in values:
             raise ValueError(f"{where}: keyword '{key}' given twice")
+        allowed = words_of.get(key)
+        if allowed:
+            if text not in allowed:
+                raise ValueError(f"{where}: value of '{key}': '{text}' must be "
+                                 + " or ".join(f"'{w}'" for w in allowed))
+            values[key] = text
+            continue
         try:
             values[key] = float(text)
         except ValueError:

@@ -77,6 +77,8 @@ class Curve:
     log: Path = field(default=None)
     strain_platens: np.ndarray = field(default=None)    # both axial strains, whichever
     strain_gauge: np.ndarray = field(default=None)      # `strain` is
+    softening: np.ndarray = field(default=None)    # links softening (damaged, not broken)
+    links: float = 0.0                             # links created
 
     def links_per_element(self):
         """2 x initial links / elements, from the log's first thermo block (compute pair
@@ -173,7 +175,7 @@ def run_lammps(deck, variables, workdir, nprocs=1, timeout=3600, progress=None,
 def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strain_rate=1.0,
                  max_strain=1e-4, damping=0.7, nprocs=1, dt_fraction=0.3, timeout=3600,
                  ramp_strain=None, stop_fraction=0.0, loading=HELD_THICK, progress=None,
-                 shear_rupture="no", stop_stress=0.0):
+                 shear_rupture="no", stop_stress=0.0, rotation="no", law=""):
     """Runs one test; returns its Curve. coeffs: dict with the ten pair_coeff keywords.
     The platens reach the nominal rate after a ramp over ramp_strain (default 0.1 max_strain);
     with stop_fraction > 0 the test ends, after the ramp, once the stress has fallen below
@@ -181,7 +183,8 @@ def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strai
     it. loading: the platens and the gauge
     (Loading; default the test of the shipped files). progress: a function called every 30 s
     while the test runs with the elapsed time, the strain and the stress reached (None before
-    the first output). shear_rupture: the pair style's option (yes | no)."""
+    the first output). shear_rupture, rotation: the pair style's options (yes | no). law:
+    further pair_coeff keywords of the link law, e.g. "softening exponential reclose yes"."""
     missing = [k for k in COEFFS if k not in coeffs]
     if missing:
         raise ValueError(f"run_uniaxial: missing coefficients {missing}")
@@ -193,7 +196,9 @@ def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strai
                  "lambda": damping, "dt_fraction": dt_fraction, "out": "uniaxial",
                  "ramp_strain": 0.1 * max_strain if ramp_strain is None else ramp_strain,
                  "stop_fraction": stop_fraction, "shear_rupture": shear_rupture,
-                 "stop_stress": stop_stress}
+                 "stop_stress": stop_stress, "rotation": rotation}
+    if law:
+        variables["law"] = law
     variables.update({k: repr(float(coeffs[k])) for k in COEFFS})
     variables.update(loading.variables())
     report = None
@@ -203,8 +208,11 @@ def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strai
             progress(elapsed, *(row[1:3] if row else (None, None)))
     log = run_lammps(DECK, variables, workdir, nprocs=nprocs, timeout=timeout, progress=report)
     data = np.loadtxt(workdir / "uniaxial.curve", comments="#", ndmin=2)
+    extra = {}
+    if data.shape[1] > 8:
+        extra = dict(softening=data[:, 7], links=float(data[-1, 8]))
     return Curve(strain=data[:, 1], stress=data[:, 2], lateral=data[:, 3], broken=data[:, 4],
-                 log=log, strain_platens=data[:, 5], strain_gauge=data[:, 6])
+                 log=log, strain_platens=data[:, 5], strain_gauge=data[:, 6], **extra)
 
 
 def elastic_moduli(curve, skip=0.2):
