@@ -41,6 +41,9 @@ enum {
 enum { REVERSE_FORCES, REVERSE_STIFFNESS };
 // the run warns when the time step exceeds this fraction of the critical time step estimate
 static constexpr double DT_FRACTION = 0.5;
+// and stops when it exceeds the estimate itself: such a run loses its links within tens of
+// steps (the estimate is exact for one link and the Gershgorin bound of the assembly)
+static constexpr double DT_UNSTABLE = 1.0;
 static constexpr double BIG = 1.0e300;
 // with rotations, a shear spring at lever arm l turns an element of inertia 2/5 m R^2: it
 // weighs like a translational stiffness 2.5 Ks (l/R)^2
@@ -407,6 +410,8 @@ void PairConcrete::apply_conditions()
                  "Pair style concrete: {} was calibrated with shear_rupture {}, but the pair "
                  "style has shear_rupture {}: drop the keyword or recalibrate",
                  src, want ? "yes" : "no", shear_rupture ? "yes" : "no");
+    if (!shear_rupture_given && shear_rupture != want && comm->me == 0)
+      utils::logmesg(lmp, "pair concrete: shear_rupture {} (from {})\n", want ? "yes" : "no", src);
     shear_rupture = want;
   }
   if (stated[2] >= 0.0) {
@@ -416,6 +421,8 @@ void PairConcrete::apply_conditions()
                  "Pair style concrete: {} was calibrated with rotation {}, but the pair style "
                  "has rotation {}: drop the keyword or recalibrate",
                  src, want ? "yes" : "no", rotation ? "yes" : "no");
+    if (!rotation_given && rotation != want && comm->me == 0)
+      utils::logmesg(lmp, "pair concrete: rotation {} (from {})\n", want ? "yes" : "no", src);
     rotation = want;
   }
 }
@@ -1093,6 +1100,13 @@ void PairConcrete::estimate_critical_timestep()
   dt_critical = all < BIG ? all : 0.0;
   memory->destroy(stiffness);
 
+  // the same on every rank: stop before the links go
+  if (dt_critical > 0.0 && update->dt > DT_UNSTABLE * dt_critical * (1.0 + 1.0e-6))
+    error->all(FLERR,
+               "Pair style concrete: time step {:.6g} is {:.3g} times the critical time step "
+               "estimate {:.6g}: the run is unstable and its links would break within tens of "
+               "steps; reduce the time step to at most {} of the estimate",
+               update->dt, update->dt / dt_critical, dt_critical, DT_FRACTION);
   if (comm->me == 0 && dt_critical > 0.0) {
     const double dt = update->dt;
     utils::logmesg(

@@ -207,6 +207,13 @@ def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strai
             row = _last_row(workdir / "uniaxial.curve")
             progress(elapsed, *(row[1:3] if row else (None, None)))
     log = run_lammps(DECK, variables, workdir, nprocs=nprocs, timeout=timeout, progress=report)
+    return read_curve(workdir, log)
+
+
+def read_curve(workdir, log=None):
+    """The Curve of a finished test in workdir (its uniaxial.curve and log.lammps)."""
+    workdir = Path(workdir)
+    log = workdir / "log.lammps" if log is None else log
     data = np.loadtxt(workdir / "uniaxial.curve", comments="#", ndmin=2)
     extra = {}
     if data.shape[1] > 8:

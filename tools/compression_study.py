@@ -1,0 +1,234 @@
+#!/usr/bin/python3
+"""Runs the quasi-static study of the link law's options (doc/compression.md): for each
+variant a tension and a compression test in uniaxial stress (in.uniaxial: platens one largest
+radius thick, laterally free, inner gauge) on one specimen with one parameter file's
+elasticity and strengths, then the criteria of a concrete-like curve, one row per variant,
+as a Markdown table, a JSON file and the stress-strain figure.
+
+    compression_study.py --data examples/specimens/spalling.data --length 0.12 --radius 0.02 \\
+        --potential potentials/spalling-42.concrete --target-ratio 10.5 --fc 42e6 \\
+        --variants shipped,paper,rot,rot-exp-cd-rc --jobs 2 --out study/spalling
+
+Variants are named in VARIANTS below; `--list` prints them. A variant runs again only when its
+curve files are missing (delete its folder to redo it). A missing file or an unknown variant:
+one line and exit status 2.
+"""
+
+import argparse
+import functools
+import json
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import numpy as np  # noqa: E402
+
+from concretedem.calibration import run_parallel  # noqa: E402
+from concretedem.compression_study import (compression_metrics, criteria,  # noqa: E402
+                                           model_code_fracture_energy, tension_metrics)
+from concretedem.concrete_file import read_parameter_file  # noqa: E402
+from concretedem.uniaxial import (COEFFS, UNIAXIAL_STRESS, Specimen,  # noqa: E402
+                                  read_curve, run_uniaxial)
+
+# name -> (description, pair style options, pair_coeff law keywords, coefficient overrides)
+VARIANTS = {
+    "shipped": ("the shipped file: shear rupture, rotations inhibited",
+                dict(shear_rupture="yes"), "", {}),
+    "paper": ("the paper's law (no shear rupture), rotations inhibited", {}, "", {}),
+    "paper-cd-rc": ("the paper's law + c (1 - D) + re-closing", {},
+                    "cohesion_damage yes reclose yes", {}),
+    "rot": ("the paper's law, free rotations", dict(rotation="yes"), "", {}),
+    "rot-sr": ("shear rupture, free rotations", dict(rotation="yes", shear_rupture="yes"), "",
+               {}),
+    "rot-z30": ("free rotations, linear zeta 30", dict(rotation="yes"), "", {"zeta": 30}),
+    "rot-z30-cd-rc": ("free rotations, linear zeta 30, c (1 - D), re-closing",
+                      dict(rotation="yes"), "cohesion_damage yes reclose yes", {"zeta": 30}),
+    "rot-exp10-cd-rc": ("free rotations, exponential zeta 10, c (1 - D), re-closing",
+                        dict(rotation="yes"), "softening exponential cohesion_damage yes "
+                        "reclose yes", {"zeta": 10}),
+    "rot-exp30-cd-rc": ("free rotations, exponential zeta 30, c (1 - D), re-closing",
+                        dict(rotation="yes"), "softening exponential cohesion_damage yes "
+                        "reclose yes", {"zeta": 30}),
+    "rot-exp10-cd-rc-sat": ("free rotations, exponential zeta 10, c (1 - D), re-closing, "
+                            "friction saturating at sigma_sat = 3 c",
+                            dict(rotation="yes"), "softening exponential cohesion_damage yes "
+                            "reclose yes", {"zeta": 10, "sigma_sat": "3c"}),
+    "rot-exp10-cd": ("free rotations, exponential zeta 10, c (1 - D)", dict(rotation="yes"),
+                     "softening exponential cohesion_damage yes", {"zeta": 10}),
+    "rot-exp10-rc": ("free rotations, exponential zeta 10, re-closing", dict(rotation="yes"),
+                     "softening exponential reclose yes", {"zeta": 10}),
+    "rot-exp10": ("free rotations, exponential zeta 10", dict(rotation="yes"),
+                  "softening exponential", {"zeta": 10}),
+}
+
+
+def variant_settings(name, base):
+    """(coefficients, pair style options, law keywords) of a variant on the base values."""
+    _, style, law, overrides = VARIANTS[name]
+    coeffs = {k: base[k] for k in COEFFS}
+    extra = []
+    for key, value in overrides.items():
+        if key in COEFFS:
+            coeffs[key] = value
+        else:    # a law keyword with a value relative to the coefficients ("3c")
+            if isinstance(value, str) and value.endswith("c"):
+                value = float(value[:-1]) * coeffs["c"]
+            extra.append(f"{key} {value!r}")
+    return coeffs, style, " ".join([law] + extra).strip()
+
+
+def run_variant(name, args, base):
+    coeffs, style, law = variant_settings(name, base)
+    specimen = Specimen(Path(args.data), args.length, np.pi * args.radius ** 2, args.radius)
+    folder = Path(args.out) / name
+    common = dict(gamma=args.gamma, strain_rate=args.strain_rate, damping=args.damping,
+                  dt_fraction=args.dt_fraction, loading=UNIAXIAL_STRESS, law=law,
+                  shear_rupture=style.get("shear_rupture", "no"),
+                  rotation=style.get("rotation", "no"), timeout=args.timeout)
+    curves = {}
+    for mode, kw in (("tension", dict(max_strain=args.tension_strain, ramp_strain=2e-5,
+                                      stop_fraction=0.03)),
+                     ("compression", dict(max_strain=args.compression_strain,
+                                          ramp_strain=2e-4, stop_fraction=0.4,
+                                          stop_stress=3.0 * args.fc))):
+        work = folder / mode
+        log = work / "log.lammps"
+        if (work / "uniaxial.curve").is_file() and log.is_file() and \
+                "Total wall time" in log.read_text():
+            curves[mode] = read_curve(work)
+        else:
+            curves[mode] = run_uniaxial(specimen, coeffs, work, mode=mode, **common, **kw)
+    return name, curves
+
+
+def metrics_of(name, curves, args, base):
+    t, c = curves["tension"], curves["compression"]
+    tm = tension_metrics(t.strain, t.stress, t.strain_platens, args.length, base["E_measured"])
+    cm = compression_metrics(c.strain, c.stress, c.lateral, c.broken, c.softening, c.links)
+    coeffs, _, _ = variant_settings(name, base)
+    crit = criteria(cm, tm, args.target_ratio, args.fc)
+    return {"name": name, "description": VARIANTS[name][0], "T": coeffs["T"],
+            "ft": tm.ft, "ft/T": tm.ft / coeffs["T"], "fc": cm.fc, "fc/ft": cm.fc / tm.ft,
+            "strain_peak": cm.strain_peak, "lateral": cm.lateral_ratio,
+            "dilatancy": cm.dilatancy_onset, "broken": cm.broken, "damaged": cm.damaged,
+            "post_peak": cm.post_peak, "end": cm.end, "tension_linearity": tm.linearity,
+            "G_F": tm.fracture_energy, "tension_end": tm.end_stress,
+            "criteria": {k: [v[0], bool(v[1])] for k, v in crit.items()}}
+
+
+def fmt(x, spec=".2f"):
+    return "-" if x is None or (isinstance(x, float) and np.isnan(x)) else format(x, spec)
+
+
+def table(rows, gf_mc):
+    head = ("| variant | ft/T | fc/ft | eps at peak | lat/ax 0.5 / 0.9 / peak | volume grows at "
+            "| broken 0.9 fc / peak | damaged 0.9 fc / peak | stress at 1.5 / 2 x eps_peak "
+            "| tension peak strain / (ft/E) | G_F (J/m2) | criteria met |")
+    lines = [head, "|" + " --- |" * 12]
+    for r in rows:
+        post = r["post_peak"]
+        if post[2.0] is None:
+            post_text = (f"{fmt(post[1.5])} / - (ends at {r['end'][0]:.2f} x, "
+                         f"{r['end'][1]:.2f} fc)")
+        else:
+            post_text = f"{fmt(post[1.5])} / {fmt(post[2.0])}"
+        met = sum(1 for v in r["criteria"].values() if v[1])
+        lines.append(
+            f"| {r['name']} | {r['ft/T']:.2f} | {r['fc/ft']:.1f} | {r['strain_peak']:.2e} | "
+            f"{fmt(r['lateral'][0.5])} / {fmt(r['lateral'][0.9])} / {fmt(r['lateral'][1.0])} | "
+            f"{r['dilatancy']:.2f} fc | {100 * r['broken'][0.9]:.1f} / "
+            f"{100 * r['broken'][1.0]:.1f} % | {100 * r['damaged'][0.9]:.1f} / "
+            f"{100 * r['damaged'][1.0]:.1f} % | {post_text} fc | {r['tension_linearity']:.2f} | "
+            f"{r['G_F']:.0f} ({r['G_F'] / gf_mc:.2f} MC) | {met} / {len(r['criteria'])} |")
+    return "\n".join(lines)
+
+
+def figure(results, path, fc_target):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (ax_c, ax_t) = plt.subplots(1, 2, figsize=(12, 4.8))
+    for name, curves in results.items():
+        c, t = curves["compression"], curves["tension"]
+        line, = ax_c.plot(1e3 * c.strain, c.stress / 1e6, label=name)
+        ax_c.plot(-1e3 * c.lateral, c.stress / 1e6, color=line.get_color(), ls="--", lw=0.8)
+        ax_t.plot(1e3 * t.strain_platens, t.stress / 1e6, color=line.get_color(), label=name)
+    ax_c.axhline(fc_target / 1e6, color="0.6", lw=0.8, ls=":")
+    ax_c.set_xlabel("strain (1e-3): axial (solid), lateral (dashed, negative)")
+    ax_c.set_ylabel("compressive stress (MPa)")
+    ax_c.set_title("uniaxial compression")
+    ax_t.set_xlabel("axial strain over the platens (1e-3)")
+    ax_t.set_ylabel("tensile stress (MPa)")
+    ax_t.set_title("uniaxial tension")
+    ax_c.legend(fontsize=7, loc="lower right")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--data", help="specimen data file")
+    p.add_argument("--length", type=float, help="specimen height (m)")
+    p.add_argument("--radius", type=float, help="cylinder radius (m)")
+    p.add_argument("--potential", help="parameter file: E, nu, alpha, beta, chi, T, c, phi_i, "
+                   "phi_c, zeta of every variant (variants override some)")
+    p.add_argument("--E-measured", type=float, default=None,
+                   help="the assembly's E for ft/E (default: the file's E)")
+    p.add_argument("--gamma", type=float, default=1.5)
+    p.add_argument("--fc", type=float, default=42e6, help="target fc (Pa), for G_F's "
+                   "Model Code value and the stop of runs far above it")
+    p.add_argument("--target-ratio", type=float, default=10.5, help="target fc/ft")
+    p.add_argument("--strain-rate", type=float, default=0.5)
+    p.add_argument("--damping", type=float, default=0.7)
+    p.add_argument("--dt-fraction", type=float, default=0.6)
+    p.add_argument("--tension-strain", type=float, default=1.5e-3)
+    p.add_argument("--compression-strain", type=float, default=8e-3)
+    p.add_argument("--variants", default="shipped,paper")
+    p.add_argument("--jobs", type=int, default=1)
+    p.add_argument("--timeout", type=float, default=5400)
+    p.add_argument("--out", default="study")
+    p.add_argument("--list", action="store_true", help="list the variants and exit")
+    args = p.parse_args(argv)
+    if args.list:
+        for k, v in VARIANTS.items():
+            print(f"{k:22s} {v[0]}")
+        return 0
+    names = [n for n in args.variants.split(",") if n]
+    unknown = [n for n in names if n not in VARIANTS]
+    if unknown:
+        print(f"compression_study.py: unknown variant(s) {', '.join(unknown)} "
+              f"(--list shows them)", file=sys.stderr)
+        return 2
+    for need in ("data", "length", "radius", "potential"):
+        if getattr(args, need) is None:
+            print(f"compression_study.py: --{need} is required", file=sys.stderr)
+            return 2
+    try:
+        base = read_parameter_file(args.potential)
+    except (OSError, ValueError) as e:
+        print(f"compression_study.py: {e}", file=sys.stderr)
+        return 2
+    if not Path(args.data).is_file():
+        print(f"compression_study.py: no specimen file {args.data}", file=sys.stderr)
+        return 2
+    base["E_measured"] = args.E_measured or base["E"]
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    done = run_parallel([functools.partial(run_variant, n, args, base) for n in names],
+                        jobs=args.jobs)
+    results = dict(done)
+    rows = [metrics_of(n, results[n], args, base) for n in names]
+    gf_mc = model_code_fracture_energy(args.fc)
+    text = table(rows, gf_mc)
+    (out / "study.md").write_text(text + "\n")
+    (out / "study.json").write_text(json.dumps(rows, indent=1, default=str))
+    figure(results, out / "study_curves.png", args.fc)
+    print(text)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
