@@ -97,17 +97,23 @@ struct LinkNormalState {
 // N falls linearly from T S at u_e to 0 at u_r = (1 + zeta) u_e. EXPONENTIAL (an option, as in
 // YADE's CPM): N = T S exp(-(u_max - u_e) / (zeta u_e)), zeta the ductility ratio; the link
 // breaks when its envelope has fallen to EXP_RESIDUAL T S, at u_r = u_e (1 + zeta ln(1/EXP_RESIDUAL)).
-enum class Softening { LINEAR = 0, EXPONENTIAL = 1 };
+// BILINEAR (an option, the shape of the Model Code's softening of concrete): a steep drop to
+// knee_force T S at u_k = (1 + knee_zeta) u_e, then a tail to zero at u_r = (1 + zeta) u_e; the
+// drop makes the tensile peak sharp, the tail keeps the link whole at the lateral extensions of
+// a compression test.
+enum class Softening { LINEAR = 0, EXPONENTIAL = 1, BILINEAR = 2 };
 constexpr double EXP_RESIDUAL = 0.01;
 
 struct NormalLaw {
   Softening shape = Softening::LINEAR;
   double zeta = 0.0;
+  double knee_force = 0.0;    // bilinear: N at the knee over T S, in (0, 1)
+  double knee_zeta = 0.0;     // bilinear: (u_k - u_e) / u_e, in (0, zeta)
 
   // u_r / u_e
   double rupture_ratio() const
   {
-    return shape == Softening::LINEAR ? 1.0 + zeta : 1.0 - zeta * std::log(EXP_RESIDUAL);
+    return shape == Softening::EXPONENTIAL ? 1.0 - zeta * std::log(EXP_RESIDUAL) : 1.0 + zeta;
   }
 
   // the envelope N_env(u_max) for u_e <= u_max < u_r, strength force TS
@@ -117,6 +123,11 @@ struct NormalLaw {
     if (shape == Softening::LINEAR) {
       const double u_r = (1.0 + zeta) * u_e;
       return TS * (u_r - u_max) / (u_r - u_e);
+    }
+    if (shape == Softening::BILINEAR) {
+      const double u_k = (1.0 + knee_zeta) * u_e, u_r = (1.0 + zeta) * u_e;
+      if (u_max <= u_k) return TS * (1.0 - (1.0 - knee_force) * (u_max - u_e) / (u_k - u_e));
+      return TS * knee_force * (u_r - u_max) / (u_r - u_k);
     }
     return TS * std::exp(-(u_max - u_e) / (zeta * u_e));
   }
@@ -165,8 +176,14 @@ struct NormalLaw {
     const double u = u_max < u_r ? u_max : u_r;
     double area = 0.5 * TS * u_e;
     if (zeta > 0.0 && u > u_e) {
+      const double u_k = (1.0 + knee_zeta) * u_e;
       if (shape == Softening::LINEAR)
         area += 0.5 * (TS + envelope(u, u_e, TS)) * (u - u_e);
+      else if (shape == Softening::BILINEAR && u <= u_k)
+        area += 0.5 * (TS + envelope(u, u_e, TS)) * (u - u_e);
+      else if (shape == Softening::BILINEAR)
+        area += 0.5 * TS * (1.0 + knee_force) * (u_k - u_e) +
+            0.5 * (TS * knee_force + envelope(u, u_e, TS)) * (u - u_k);
       else
         area += TS * zeta * u_e * (1.0 - std::exp(-(u - u_e) / (zeta * u_e)));
     }

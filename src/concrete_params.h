@@ -56,6 +56,8 @@ enum ParameterIndex {
   P_COHESION_DAMAGE,
   P_RECLOSE,
   P_SIGMA_SAT,
+  P_KNEE_FORCE,
+  P_KNEE_ZETA,
   P_GAMMA,
   P_SHEAR_RUPTURE,
   P_ROTATION,
@@ -83,6 +85,8 @@ inline const std::array<ParameterKeyword, NPARAMETERS> &parameter_table()
       {"cohesion_damage", false, 0.0, K::YES_NO},
       {"reclose", false, 0.0, K::YES_NO},
       {"sigma_sat", false, 0.0, K::NUMBER},
+      {"knee_force", false, 0.25, K::NUMBER},
+      {"knee_zeta", false, 1.0, K::NUMBER},
       {"gamma", false, -1.0, K::NUMBER},
       {"shear_rupture", false, -1.0, K::YES_NO},
       {"rotation", false, -1.0, K::YES_NO},
@@ -133,7 +137,9 @@ inline double parse_value(ParameterKind kind, const std::string &token, const st
     case ParameterKind::SOFTENING:
       if (token == "linear") return 0.0;
       if (token == "exponential") return 1.0;
-      throw ParameterError(where + ": '" + token + "' must be 'linear' or 'exponential'");
+      if (token == "bilinear") return 2.0;
+      throw ParameterError(where + ": '" + token +
+                           "' must be 'linear', 'exponential' or 'bilinear'");
     default:
       return parse_number(token, where);
   }

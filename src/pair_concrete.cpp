@@ -319,10 +319,16 @@ void PairConcrete::coeff(int narg, char **arg)
   }
 
   Coeffs c;
-  double *field[NPARAMETERS] = {
-      &c.E,       &c.nu,        &c.alpha, &c.beta,          &c.chi,       &c.T,
-      &c.c,       &c.phi_i,     &c.phi_c, &c.zeta,          &c.softening, &c.cohesion_damage,
-      &c.reclose, &c.sigma_sat, &c.gamma, &c.shear_rupture, &c.rotation,  &c.links_per_element};
+  double *field[NPARAMETERS] = {&c.E,          &c.nu,
+                                &c.alpha,      &c.beta,
+                                &c.chi,        &c.T,
+                                &c.c,          &c.phi_i,
+                                &c.phi_c,      &c.zeta,
+                                &c.softening,  &c.cohesion_damage,
+                                &c.reclose,    &c.sigma_sat,
+                                &c.knee_force, &c.knee_zeta,
+                                &c.gamma,      &c.shear_rupture,
+                                &c.rotation,   &c.links_per_element};
   for (int k = 0; k < NPARAMETERS; k++) *field[k] = p.value[k];
   check_coeffs(c, where);
   coeff_source = where;
@@ -362,6 +368,12 @@ void PairConcrete::check_coeffs(const Coeffs &c, const std::string &where)
   if (c.phi_c < 0.0 || c.phi_c >= 90.0)
     error->all(FLERR, "Pair style concrete ({}): phi_c = {} must lie in [0, 90) degrees", where,
                c.phi_c);
+  if (c.softening > 1.5 && (c.knee_force <= 0.0 || c.knee_force >= 1.0))
+    error->all(FLERR, "Pair style concrete ({}): knee_force = {} must lie in (0, 1)", where,
+               c.knee_force);
+  if (c.softening > 1.5 && (c.knee_zeta <= 0.0 || c.knee_zeta >= c.zeta))
+    error->all(FLERR, "Pair style concrete ({}): knee_zeta = {} must lie in (0, zeta = {})", where,
+               c.knee_zeta, c.zeta);
   if (c.sigma_sat < 0.0)
     error->all(FLERR, "Pair style concrete ({}): sigma_sat = {} must be >= 0 (0: off)", where,
                c.sigma_sat);
@@ -550,7 +562,10 @@ double PairConcrete::init_one(int i, int j)
     shear_cap.assign(nlaw, ShearCap());
     reclose.assign(nlaw, 0);
   }
-  const NormalLaw nl{c.softening > 0.5 ? Softening::EXPONENTIAL : Softening::LINEAR, c.zeta};
+  const Softening shape = c.softening > 1.5
+      ? Softening::BILINEAR
+      : (c.softening > 0.5 ? Softening::EXPONENTIAL : Softening::LINEAR);
+  const NormalLaw nl{shape, c.zeta, c.knee_force, c.knee_zeta};
   const ShearCap sc{tan_phi_i[i][j], c.cohesion_damage > 0.5, c.sigma_sat};
   for (const std::size_t m :
        {static_cast<std::size_t>(i) * ntypes1 + j, static_cast<std::size_t>(j) * ntypes1 + i}) {

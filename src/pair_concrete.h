@@ -61,13 +61,14 @@ class PairConcrete : public Pair {
   class FixConcreteLinks *link_store() const { return links; }
 
   // the coefficients of one type pair, as the user gave them (SI units, angles in degrees)
-  // and the options of the link law beyond the paper (softening 0 linear, 1 exponential;
+  // and the options of the link law beyond the paper (softening 0 linear, 1 exponential,
+  // 2 bilinear with knee_force and knee_zeta;
   // cohesion_damage, reclose 0|1; sigma_sat in Pa, 0: off) and the conditions of the
   // calibration the values come from (gamma, shear_rupture, rotation: < 0 not stated;
   // links_per_element: 0 not stated)
   struct Coeffs {
     double E, nu, alpha, beta, chi, T, c, phi_i, phi_c, zeta;
-    double softening, cohesion_damage, reclose, sigma_sat;
+    double softening, cohesion_damage, reclose, sigma_sat, knee_force, knee_zeta;
     double gamma, shear_rupture, rotation, links_per_element;
   };
 

@@ -363,3 +363,26 @@ TEST(Reclose, BrokenLinkResistsCompressionFromItsOwnD0)
   EXPECT_DOUBLE_EQ(contact_normal_force(2.6e-3, 2.5e-3, 1e8), 0.0);
   EXPECT_NEAR(contact_normal_force(2.4e-3, 2.5e-3, 1e8), -1e8 * 1e-4, 1e-9);
 }
+
+TEST(BilinearSoftening, KneeThenTailToRupture)
+{
+  const double Kn = 2.0e8, TS = 1.0e3, u_e = TS / Kn;
+  const NormalLaw law{Softening::BILINEAR, 30.0, 0.2, 1.0};    // knee 0.2 T S at 2 u_e
+  LinkNormalState st;
+  EXPECT_DOUBLE_EQ(law.force(0.5 * u_e, Kn, TS, st), 0.5 * TS);
+  // halfway down the drop: 0.6 T S at 1.5 u_e; at the knee 0.2 T S
+  EXPECT_NEAR(law.force(1.5 * u_e, Kn, TS, st), 0.6 * TS, 1e-9 * TS);
+  EXPECT_NEAR(law.force(2.0 * u_e, Kn, TS, st), 0.2 * TS, 1e-9 * TS);
+  // halfway along the tail (2 u_e to 31 u_e): 0.1 T S
+  EXPECT_NEAR(law.force(16.5 * u_e, Kn, TS, st), 0.1 * TS, 1e-9 * TS);
+  EXPECT_NEAR(law.damage(st, Kn), 0.9, 1e-12);
+  EXPECT_FALSE(st.broken);
+  EXPECT_DOUBLE_EQ(law.force(31.0 * u_e * (1 + 1e-12), Kn, TS, st), 0.0);
+  EXPECT_TRUE(st.broken);
+  // fracture work: 0.5 T S u_e + the trapezoid of the drop + the triangle of the tail
+  const double work = TS * u_e * (0.5 + 0.5 * 1.2 * 1.0 + 0.5 * 0.2 * 29.0);
+  EXPECT_NEAR(law.fracture_work(Kn, TS), work, 1e-9 * TS * u_e);
+  for (double x : {1.5, 2.0, 7.0, 30.0})
+    EXPECT_NEAR(law.dissipation(x * u_e, Kn, TS), dissipated_by_quadrature(law, Kn, TS, x * u_e),
+                1e-4 * TS * u_e);
+}

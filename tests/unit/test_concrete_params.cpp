@@ -108,7 +108,7 @@ TEST(ParameterFile, BadWordsNameTheKeywordAndLine)
 {
   const std::string e1 = error_of(std::string(GOOD) + "softening parabolic\n");
   EXPECT_NE(e1.find("bad.concrete:14"), std::string::npos) << e1;
-  EXPECT_NE(e1.find("'linear' or 'exponential'"), std::string::npos) << e1;
+  EXPECT_NE(e1.find("'linear', 'exponential' or 'bilinear'"), std::string::npos) << e1;
   const std::string e2 = error_of(std::string(GOOD) + "reclose 1\n");
   EXPECT_NE(e2.find("value of 'reclose'"), std::string::npos) << e2;
   EXPECT_NE(e2.find("'yes' or 'no'"), std::string::npos) << e2;
