@@ -60,6 +60,17 @@ VARIANTS = {
                      "softening exponential reclose yes", {"zeta": 10}),
     "rot-exp10": ("free rotations, exponential zeta 10", dict(rotation="yes"),
                   "softening exponential", {"zeta": 10}),
+    "rot-bl": ("free rotations, bilinear (0.2 T S at 2 u_e, zero at 31 u_e)",
+               dict(rotation="yes"), "softening bilinear knee_force 0.2 knee_zeta 1",
+               {"zeta": 30}),
+    "rot-bl-rc": ("free rotations, bilinear (0.2 T S at 2 u_e, zero at 31 u_e), re-closing",
+                  dict(rotation="yes"), "softening bilinear knee_force 0.2 knee_zeta 1 "
+                  "reclose yes", {"zeta": 30}),
+    "rot-bl-cd-rc": ("free rotations, bilinear (0.2 T S at 2 u_e, zero at 31 u_e), c (1 - D), "
+                     "re-closing", dict(rotation="yes"), "softening bilinear knee_force 0.2 "
+                     "knee_zeta 1 cohesion_damage yes reclose yes", {"zeta": 30}),
+    "bl-rc": ("rotations inhibited, bilinear (0.2 T S at 2 u_e, zero at 31 u_e), re-closing", {},
+              "softening bilinear knee_force 0.2 knee_zeta 1 reclose yes", {"zeta": 30}),
 }
 
 
@@ -105,7 +116,8 @@ def run_variant(name, args, base):
 def metrics_of(name, curves, args, base):
     t, c = curves["tension"], curves["compression"]
     tm = tension_metrics(t.strain, t.stress, t.strain_platens, args.length, base["E_measured"])
-    cm = compression_metrics(c.strain, c.stress, c.lateral, c.broken, c.softening, c.links)
+    cm = compression_metrics(c.strain, c.stress, c.lateral, c.broken, c.softening, c.links,
+                             c.strain_platens)
     coeffs, _, _ = variant_settings(name, base)
     crit = criteria(cm, tm, args.target_ratio, args.fc)
     return {"name": name, "description": VARIANTS[name][0], "T": coeffs["T"],

@@ -35,11 +35,15 @@ class CompressionMetrics:
     broken: dict                 # fraction of fc (0.9, 1.0) -> broken links / links created
     damaged: dict                # the same for softening links
     post_peak: dict              # multiple of the peak strain (1.5, 2) -> stress / fc or None
-    end: tuple = field(default=(0.0, 0.0))    # (strain / strain_peak, stress / fc) at the end
+    end: tuple = field(default=(0.0, 0.0))    # (strain / strain at the peak, stress / fc), end
 
 
-def compression_metrics(strain, stress, lateral, broken, softening=None, links=0.0):
-    """The compression criteria of one curve (arrays in time order)."""
+def compression_metrics(strain, stress, lateral, broken, softening=None, links=0.0,
+                        strain_platens=None):
+    """The compression criteria of one curve (arrays in time order). The post-peak stresses
+    are read at multiples of the peak strain of strain_platens (the platens' strain over the
+    full length) when given: an inner gauge outside the failure zone unloads after the peak,
+    so its strain never reaches twice its peak value."""
     strain, stress, lateral = (np.asarray(a, float) for a in (strain, stress, lateral))
     broken = np.asarray(broken, float)
     softening = np.zeros_like(broken) if softening is None else np.asarray(softening, float)
@@ -58,11 +62,13 @@ def compression_metrics(strain, stress, lateral, broken, softening=None, links=0
     volumetric = 2.0 * lateral[:k_peak + 1] - strain[:k_peak + 1]
     onset = float(stress[int(np.argmin(volumetric))] / fc)
     post = {}
+    along = strain if strain_platens is None else np.asarray(strain_platens, float)
+    along_peak = float(along[k_peak])
     for m in (1.5, 2.0):
-        after = np.nonzero(strain[k_peak:] >= m * eps_peak)[0]
+        after = np.nonzero(along[k_peak:] >= m * along_peak)[0]
         post[m] = float(stress[k_peak + after[0]] / fc) if after.size else None
     return CompressionMetrics(fc, eps_peak, ratio, onset, brk, dmg, post,
-                              (float(strain[-1] / eps_peak), float(stress[-1] / fc)))
+                              (float(along[-1] / along_peak), float(stress[-1] / fc)))
 
 
 @dataclass

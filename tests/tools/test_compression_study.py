@@ -1,0 +1,92 @@
+"""The criteria of tools/concretedem/compression_study.py on curves whose answers are known in
+closed form (a parabola to the peak, a linear rise and fall in tension)."""
+
+import numpy as np
+import pytest
+
+from concretedem.compression_study import (compression_metrics, criteria,
+                                           model_code_fracture_energy, tension_metrics)
+
+
+def test_model_code_fracture_energy_of_the_two_concretes():
+    # 73 fcm^0.18: the issue's 143 and 153 J/m2
+    assert model_code_fracture_energy(42e6) == pytest.approx(143.1, abs=0.1)
+    assert model_code_fracture_energy(60e6) == pytest.approx(152.5, abs=0.1)
+
+
+def parabola_curve(n=20001):
+    """sigma = fc (2x - x^2), x = eps / eps0 up to the peak at eps0 = 2e-3, then a linear fall
+    to 0.2 fc at 3 eps0; lateral strain nu eps + a eps^2 / eps0 (its volume grows where
+    2 (nu + 2 a x) = 1); broken links 100 x^2 of 1000."""
+    fc, eps0, nu, a = 40e6, 2e-3, 0.2, 0.25
+    eps = np.linspace(0.0, 3 * eps0, n)
+    x = eps / eps0
+    stress = np.where(x <= 1, fc * (2 * x - x ** 2), fc * (1 - 0.4 * (x - 1)))
+    lateral = nu * eps + a * eps ** 2 / eps0
+    broken = 100 * x ** 2
+    return fc, eps0, nu, a, eps, stress, lateral, broken
+
+
+def test_compression_metrics_of_a_parabola():
+    fc, eps0, nu, a, eps, stress, lateral, broken = parabola_curve()
+    m = compression_metrics(eps, stress, lateral, broken, softening=0.5 * broken, links=1000)
+    assert m.fc == pytest.approx(fc, rel=1e-6)
+    assert m.strain_peak == pytest.approx(eps0, rel=1e-3)
+    for f in (0.5, 0.9):
+        x = 1 - np.sqrt(1 - f)             # where 2x - x^2 = f
+        assert m.lateral_ratio[f] == pytest.approx(nu + a * x, rel=1e-3)
+        if f == 0.9:
+            assert m.broken[f] == pytest.approx(0.1 * x ** 2, rel=1e-2)
+            assert m.damaged[f] == pytest.approx(0.05 * x ** 2, rel=1e-2)
+    assert m.lateral_ratio[1.0] == pytest.approx(nu + a, rel=1e-3)
+    assert m.broken[1.0] == pytest.approx(0.1, rel=1e-3)
+    # volume minimum: d(2 lateral - eps)/d eps = 0 at x = (1/2 - nu) / (2 a) = 0.6
+    x_v = (0.5 - nu) / (2 * a)
+    assert m.dilatancy_onset == pytest.approx(2 * x_v - x_v ** 2, rel=1e-3)
+    # post-peak: 1 - 0.4 (m - 1)
+    assert m.post_peak[1.5] == pytest.approx(0.8, rel=1e-3)
+    assert m.post_peak[2.0] == pytest.approx(0.6, rel=1e-3)
+
+
+def test_post_peak_is_read_on_the_platens_strain_when_the_gauge_unloads():
+    fc, eps0, nu, a, eps, stress, lateral, broken = parabola_curve()
+    # an inner gauge that unloads after the peak never reaches 1.5 eps0
+    gauge = np.where(eps <= eps0, eps, eps0 - 0.1 * (eps - eps0))
+    m = compression_metrics(gauge, stress, lateral, broken, links=1000)
+    assert m.post_peak[1.5] is None
+    m = compression_metrics(gauge, stress, lateral, broken, links=1000, strain_platens=eps)
+    assert m.post_peak[2.0] == pytest.approx(0.6, rel=1e-3)
+
+
+def test_tension_metrics_of_a_linear_rise_and_fall():
+    E, ft, L = 35e9, 4e6, 0.12
+    eps_t, eps_u = ft / E, 10 * ft / E
+    eps = np.linspace(0, 1.2 * eps_u, 12001)
+    stress = np.where(eps <= eps_t, E * eps,
+                      np.maximum(ft * (eps_u - eps) / (eps_u - eps_t), 0.0))
+    m = tension_metrics(eps, stress, eps, L, E)
+    assert m.ft == pytest.approx(ft, rel=1e-4)
+    assert m.linearity == pytest.approx(1.0, rel=1e-3)
+    # the area under the curve times the length: 0.5 ft eps_u L
+    assert m.fracture_energy == pytest.approx(0.5 * ft * eps_u * L, rel=1e-3)
+    assert m.end_stress == pytest.approx(0.0, abs=1e-12)
+
+
+def test_criteria_pass_and_fail_where_they_should():
+    fc, eps0, nu, a, eps, stress, lateral, broken = parabola_curve()
+    comp = compression_metrics(eps, stress, lateral, broken, links=1000)
+    E, ft, L = 35e9, fc / 10.5, 0.12
+    gf = model_code_fracture_energy(42e6)
+    eps_u = 2 * gf / (ft * L)
+    t = np.linspace(0, eps_u, 5001)
+    tens = tension_metrics(t, np.where(t <= ft / E, E * t, ft * (eps_u - t) / (eps_u - ft / E)),
+                           t, L, E)
+    c = criteria(comp, tens, 10.5, 42e6)
+    assert c["fc/ft"][1] and c["peak strain"][1] and c["tension peak strain / (ft/E)"][1]
+    assert c["G_F / Model Code"][0] == pytest.approx(1.0, rel=1e-2)
+    assert c["stress at 2 x peak strain / fc"] == (pytest.approx(0.6, rel=1e-3), True)
+    # nu + a x at 0.9 fc: 0.2 + 0.25 x 0.684 = 0.37 <= 0.5; 10 % broken at the peak
+    assert c["lateral/axial at 0.9 fc"][1] and c["broken at the peak"][1]
+    comp_bad = compression_metrics(eps, stress, 3 * lateral, 4 * broken, links=1000)
+    c = criteria(comp_bad, tens, 10.5, 42e6)
+    assert not c["lateral/axial at 0.9 fc"][1] and not c["broken at the peak"][1]
