@@ -74,6 +74,14 @@ class Progress:
         self(f"test {count}: {what}: {result}" + (f" ({took:.0f} s)" if started else ""))
 
 
+
+def law_lines(law):
+    """The lines of a parameter file for the link-law keywords of --law ("key value ...")."""
+    words = law.split()
+    if len(words) % 2:
+        raise ValueError(f"--law '{law}': expected keyword value pairs")
+    return [f"{k} {v}" for k, v in zip(words[::2], words[1::2])]
+
 def reachable_poisson(nu, alpha, say):
     """The target nu, or the closest the assembly can give (nu < 1/alpha), said when so."""
     if nu < 1.0 / alpha:
@@ -241,7 +249,7 @@ def final_checks(a, spec, work, say, common, final, rho):
         started = time.time()
         run = run_step_wave(spec.datafile, final, work / "wave", 2.0 * spec.length / c0,
                             gamma=a.gamma, nprocs=a.nprocs, dt_fraction=a.dt_fraction,
-                            shear_rupture=a.shear_rupture)
+                            shear_rupture=a.shear_rupture, rotation=a.rotation, law=a.law)
         speed = run.speed(0.5)
         say.test("step wave", "50 % front " +
                  (f"{speed:.0f} m/s" if speed else "not reached"), started)
@@ -348,6 +356,13 @@ def main(argv=None):
     p.add_argument("--shear-rupture", choices=["no", "yes"], default="no",
                    help="the pair style's shear_rupture option in every test (recorded in the "
                    "file's 'use with pair_style' line)")
+    p.add_argument("--rotation", choices=["no", "yes"], default="no",
+                   help="the pair style's rotation option in every test (free rotations, fix "
+                   "nve/sphere; recorded in the file)")
+    p.add_argument("--law", default="",
+                   help="options of the link law beyond the paper, as pair_coeff keywords in one "
+                   "string, e.g. \"softening bilinear knee_force 0.2 knee_zeta 1 reclose yes\" "
+                   "(recorded in the file; see doc/pair_concrete.md)")
     p.add_argument("--start-strengths", metavar="T,c,phi_i",
                    help="start values of the strength search (Pa, Pa, degrees), moved into the "
                    "bounds (default: T = ft/1.7, c = 2 T, phi_i = --phi-i)")
@@ -404,7 +419,8 @@ def calibrate(p, a):
     work = Path(a.workdir)
     say = Progress()
     common = dict(gamma=a.gamma, strain_rate=a.strain_rate, damping=a.damping, nprocs=a.nprocs,
-                  loading=loading, dt_fraction=a.dt_fraction, shear_rupture=a.shear_rupture)
+                  loading=loading, dt_fraction=a.dt_fraction, shear_rupture=a.shear_rupture,
+                  rotation=a.rotation, law=a.law)
     fixed = {"phi_i": a.phi_i, "phi_c": a.phi_c, "zeta": a.zeta}
     say(f"test: {loading.describe()}; {a.jobs} test(s) at once")
 
@@ -484,7 +500,14 @@ def calibrate(p, a):
         f"# macro-micro fit: {fit}",
         "#",
         "# units: SI (Pa), angles in degrees; use with pair_style concrete gamma " + f"{a.gamma}" +
-        (" shear_rupture yes" if a.shear_rupture == "yes" else ""),
+        (" shear_rupture yes" if a.shear_rupture == "yes" else "") +
+        (" rotation yes" if a.rotation == "yes" else ""),
+        "# conditions of the calibration (the pair style applies them or stops on a conflict)",
+        f"gamma  {a.gamma:g}",
+        f"shear_rupture {a.shear_rupture}",
+        f"rotation {a.rotation}",
+        f"links_per_element {links:.2f}",
+        *(["# options of the link law"] + law_lines(a.law) if a.law.strip() else []),
         f"E      {base['E']:.6g}",
         f"nu     {base['nu']:.6g}",
         f"alpha  {base['alpha']:.6g}",

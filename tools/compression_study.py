@@ -69,6 +69,20 @@ VARIANTS = {
     "rot-bl-cd-rc": ("free rotations, bilinear (0.2 T S at 2 u_e, zero at 31 u_e), c (1 - D), "
                      "re-closing", dict(rotation="yes"), "softening bilinear knee_force 0.2 "
                      "knee_zeta 1 cohesion_damage yes reclose yes", {"zeta": 30}),
+    "rot-bl3-cd-rc": ("free rotations, bilinear (0.3 T S at 2 u_e, zero at 31 u_e), c (1 - D), "
+                      "re-closing", dict(rotation="yes"), "softening bilinear knee_force 0.3 "
+                      "knee_zeta 1 cohesion_damage yes reclose yes", {"zeta": 30}),
+    "rot-bl-k2-cd-rc": ("free rotations, bilinear (0.25 T S at 3 u_e, zero at 31 u_e), "
+                        "c (1 - D), re-closing", dict(rotation="yes"), "softening bilinear "
+                        "knee_force 0.25 knee_zeta 2 cohesion_damage yes reclose yes",
+                        {"zeta": 30}),
+    "bl-cd-rc": ("rotations inhibited, bilinear (0.2 T S at 2 u_e, zero at 31 u_e), c (1 - D), "
+                 "re-closing", {}, "softening bilinear knee_force 0.2 knee_zeta 1 "
+                 "cohesion_damage yes reclose yes", {"zeta": 30}),
+    "rot-bl-cd-rc-phi40": ("free rotations, bilinear (0.2 T S at 2 u_e, zero at 31 u_e), "
+                           "c (1 - D), re-closing, phi_i 40", dict(rotation="yes"),
+                           "softening bilinear knee_force 0.2 knee_zeta 1 cohesion_damage yes "
+                           "reclose yes", {"zeta": 30, "phi_i": 40}),
     "bl-rc": ("rotations inhibited, bilinear (0.2 T S at 2 u_e, zero at 31 u_e), re-closing", {},
               "softening bilinear knee_force 0.2 knee_zeta 1 reclose yes", {"zeta": 30}),
 }

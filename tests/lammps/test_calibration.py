@@ -62,7 +62,11 @@ def test_calibration_reports_progress_and_writes_a_complete_file(calibrated):
     _, out, proc = calibrated
     assert "step 1: elastic tests" in proc.stdout and "test 1:" in proc.stdout
     values = read_parameter_file(out)
-    assert set(values) == {"E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c", "zeta"}
+    assert set(values) == {"E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c", "zeta",
+                           "gamma", "shear_rupture", "rotation", "links_per_element"}
+    # the conditions of the calibration are part of the file
+    assert values["gamma"] == 1.5 and values["shear_rupture"] == "no"
+    assert values["rotation"] == "no"
     header = out.read_text()
     assert "FCC block" in header and "measured:" in header and "quick test" in header
     assert "# test:      platen_layer 1 lateral free gauge inner: platens one largest radius " \
@@ -80,6 +84,7 @@ def test_header_links_per_element_is_the_brute_force_count(calibrated):
     expected = 2 * len(pairs) / len(atoms["id"])
     assert header_value(out.read_text(), r"gamma = 1.5, ([0-9.]+) links per element") == \
         pytest.approx(expected, abs=0.006)
+    assert read_parameter_file(out)["links_per_element"] == pytest.approx(expected, abs=0.006)
 
 
 def test_strength_parameters_are_within_the_physical_bounds(calibrated):

@@ -98,7 +98,8 @@ def read_wave_run(workdir, velocity, levels=LEVELS):
 
 def run_step_wave(datafile, coeffs, workdir, t_end, gamma=1.5, velocity=0.02,
                   slices=(0.25, 0.75), slice_width=1.0, face_layer=1.0, dt_fraction=0.3,
-                  nprocs=1, timeout=3600, levels=LEVELS, shear_rupture="no"):
+                  nprocs=1, timeout=3600, levels=LEVELS, shear_rupture="no", rotation="no",
+                  law=""):
     """Runs examples/calibration/in.wave (coeffs: the ten pair_coeff keywords) for t_end
     seconds; returns its WaveRun. A front that has not reached slice 2 by t_end has speed
     None: give a longer t_end (a 36 mm specimen at 3,000 m/s needs about 2 L/c = 25 us)."""
@@ -111,7 +112,9 @@ def run_step_wave(datafile, coeffs, workdir, t_end, gamma=1.5, velocity=0.02,
                  "t_end": t_end, "slice1": slices[0], "slice2": slices[1],
                  "slice_width": slice_width, "face_layer": face_layer,
                  "dt_fraction": dt_fraction, "out": "wave",
-                 "shear_rupture": shear_rupture}
+                 "shear_rupture": shear_rupture, "rotation": rotation}
+    if law:
+        variables["law"] = law
     variables.update({k: repr(float(coeffs[k])) for k in COEFFS})
     run_lammps(DECK, variables, workdir, nprocs=nprocs, timeout=timeout)
     return read_wave_run(workdir, velocity, levels)
