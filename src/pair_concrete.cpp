@@ -800,11 +800,15 @@ double PairConcrete::eval(const double filter_weight, double *counts)
             dif = st.strength / TS;
           }
         }
-        const double u_max_before = st.u_max, strength_before = st.strength;
-        N = normal.force(u, Kn, TS * dif, st);
-        if (st.softening)
-          dissipated_damage = normal.dissipation(st.u_max, Kn, st.strength) -
-              normal.dissipation(u_max_before, Kn, strength_before);
+        if (!st.softening && Kn * u < TS * dif) {
+          N = Kn * u;    // the elastic path (also in compression): no sub-model is asked
+        } else {
+          const double u_max_before = st.u_max, strength_before = st.strength;
+          N = normal.force(u, Kn, TS * dif, st);
+          if (st.softening)
+            dissipated_damage = normal.dissipation(st.u_max, Kn, st.strength) -
+                normal.dissipation(u_max_before, Kn, strength_before);
+        }
         if (st.broken) {
           // tensile rupture: the shear spring lets go
           breaks = true;
@@ -813,10 +817,21 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         } else {
           state = st.softening ? FixConcreteLinks::SOFTENING : FixConcreteLinks::INTACT;
           const double cohesion = cohesion_rated ? cf.c * dif : cf.c;
-          const ShearCap &shear = shear_cap[law];
-          const double D = shear.damage_coupled ? normal.damage(st, Kn) : 0.0;
-          const double cap = shear.cap(cohesion, S, N, D);
           const Vec3 trial = trial_shear(Fs, n, dt_shear * vt, Ks);
+          // the paper's cap unless an option of the cap applies to this link; an intact link
+          // in compression whose trial force is below its cohesion c S is below any cap with a
+          // saturating friction too (which is >= 0 there): no logarithm is needed then
+          const ShearCap &shear = shear_cap[law];
+          double cap;
+          if (st.softening && shear.damage_coupled)
+            cap = shear.cap(cohesion, S, N, normal.damage(st, Kn));
+          else if (shear.sigma_sat > 0.0 &&
+                   (N > 0.0 || dot(trial, trial) >= cohesion * S * cohesion * S))
+            cap = shear.cap(cohesion, S, N, 0.0);
+          else if (shear.sigma_sat > 0.0)
+            cap = cohesion * S;
+          else
+            cap = link_shear_cap(cohesion, S, N, shear.tan_phi);
           if (rupture_on && advance && shear_reaches_cap(trial, cap)) {
             // shear rupture: the link's elastic energy is released, a contact takes over
             breaks = true;

@@ -27,7 +27,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from concretedem.cli import HelpFormatter  # noqa: E402
 from concretedem.calibration import run_parallel  # noqa: E402
-from concretedem.concrete_file import read_header, read_parameter_file  # noqa: E402
+from concretedem.concrete_file import law_options, read_header, read_parameter_file  # noqa: E402
 from concretedem.errors import run_guarded  # noqa: E402
 from concretedem.uniaxial import (HELD_THICK, Loading, Specimen, elastic_moduli,  # noqa: E402
                                   run_uniaxial, strength_window)
@@ -101,6 +101,8 @@ def run(p, a):
     for key in ("E", "ft", "fc"):
         if getattr(a, key) is not None:
             target[key] = getattr(a, key)
+    if a.gamma is None and "gamma" in values:
+        a.gamma = values["gamma"]
     if a.gamma is None:
         if header["gamma"] is None:
             p.error(f"{a.potential}: no 'use with pair_style concrete gamma' line; give --gamma")
@@ -115,9 +117,14 @@ def run(p, a):
     if a.dt_fraction is None:
         a.dt_fraction = header["dt_fraction"] or 0.3
     if a.shear_rupture is None:
-        a.shear_rupture = header["shear_rupture"]
+        a.shear_rupture = values.get("shear_rupture", header["shear_rupture"])
+    # the file's link-law options and rotation setting go to every test
+    rotation, law = values.get("rotation", "no"), law_options(values)
     common = dict(gamma=a.gamma, damping=a.damping, nprocs=a.nprocs, loading=loading,
-                  dt_fraction=a.dt_fraction, shear_rupture=a.shear_rupture)
+                  dt_fraction=a.dt_fraction, shear_rupture=a.shear_rupture, rotation=rotation,
+                  law=law)
+    if law or rotation == "yes":
+        print(f"link law: rotation {rotation}" + (f", {law}" if law else ""), flush=True)
 
     print("elastic test ...", flush=True)
     curve = run_uniaxial(spec, dict(values, T=1e15, c=1e15), work / "elastic",
@@ -141,7 +148,7 @@ def run(p, a):
         c0, _ = long_wave_speeds(target["E"], target.get("nu", 0.2), rho)
         run = run_step_wave(spec.datafile, values, work / "wave", 2.0 * spec.length / c0,
                             gamma=a.gamma, nprocs=a.nprocs, dt_fraction=a.dt_fraction,
-                            shear_rupture=a.shear_rupture)
+                            shear_rupture=a.shear_rupture, rotation=rotation, law=law)
         for line in report(run, target["E"], target.get("nu", 0.2), rho):
             print(f"wave: {line}", flush=True)
     rates = [a.strain_rate] + ([a.strain_rate / 2] if a.rate_halving else [])
