@@ -87,8 +87,12 @@ PairConcrete::PairConcrete(LAMMPS *lmp) :
   for (int m = 0; m < nextra; m++) pvector[m] = 0.0;
 
   // a placeholder keeps the link store's place in the fix list; init_style() replaces it
-  // after a restart file has been read, so the store gets its restart data back
-  links_id = "CONCRETE_LINKS_" + std::to_string(instance_me);
+  // after a restart file has been read, so the store gets its restart data back. Restart
+  // data is matched by fix ID: the ID is the same for every PairConcrete (one per LAMMPS
+  // instance, never a sub-style), not numbered by Pair::instance_me, which counts all pair
+  // styles of the process, so that read_restart after "clear" or in another LAMMPS instance
+  // of the process finds the links ("_0": the ID files written before had in a fresh run).
+  links_id = "CONCRETE_LINKS_0";
   dummy_id = links_id + "_DUMMY";
   modify->add_fix(dummy_id + " all DUMMY");
 }
