@@ -31,9 +31,10 @@ as_root() {
   if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi
 }
 
-# Debian packages the build and the tests use.
+# Debian packages the build and the tests use (libgmock-dev and libyaml-dev: LAMMPS's
+# force-style test harness, tests/force-styles).
 CDEM_DEBS=(g++ cmake ninja-build ccache xz-utils pkg-config
-  openmpi-bin libopenmpi-dev libgtest-dev
+  openmpi-bin libopenmpi-dev libgtest-dev libgmock-dev libyaml-dev
   python3 python3-numpy python3-matplotlib python3-pytest python3-scipy python3-pyfftw
   python3-vtk9 clang-format)
 
