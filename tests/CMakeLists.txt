@@ -18,42 +18,43 @@ gtest_discover_tests(test_concrete_law TEST_PREFIX "unit." DISCOVERY_MODE PRE_TE
 # (libgmock-dev). tests/force-styles/README.md says what it checks and how to regenerate.
 set(CDEM_FS_HARNESS ${LAMMPS_SOURCE_DIR}/unittest/force-styles)
 set(CDEM_FS_DIR ${CMAKE_CURRENT_SOURCE_DIR}/force-styles)
-find_path(CDEM_YAML_INCLUDE_DIR yaml.h)
-find_library(CDEM_YAML_LIBRARY NAMES yaml)
-if(NOT CDEM_YAML_INCLUDE_DIR OR NOT CDEM_YAML_LIBRARY)
-  message(FATAL_ERROR "libyaml not found (LAMMPS's force-style harness reads its YAML files "
-                      "with it): apt-get install libyaml-dev")
-endif()
-if(NOT TARGET GTest::gmock)
-  message(FATAL_ERROR "GoogleMock not found (LAMMPS's force-style harness uses it): "
-                      "apt-get install libgmock-dev")
-endif()
 if(NOT EXISTS ${CDEM_FS_HARNESS}/test_pair_style.cpp)
-  message(FATAL_ERROR "${CDEM_FS_HARNESS}/test_pair_style.cpp not found: LAMMPS_SOURCE_DIR "
-                      "must be a complete LAMMPS tree (with unittest/)")
+  message(WARNING "${CDEM_FS_HARNESS}/test_pair_style.cpp not found (a LAMMPS tree without "
+                  "unittest/): the forcestyle.* tests are left out")
+else()
+  find_path(CDEM_YAML_INCLUDE_DIR yaml.h)
+  find_library(CDEM_YAML_LIBRARY NAMES yaml)
+  if(NOT CDEM_YAML_INCLUDE_DIR OR NOT CDEM_YAML_LIBRARY)
+    message(FATAL_ERROR "libyaml not found (LAMMPS's force-style harness reads its YAML files "
+                        "with it): apt-get install libyaml-dev")
+  endif()
+  if(NOT TARGET GTest::gmock)
+    message(FATAL_ERROR "GoogleMock not found (LAMMPS's force-style harness uses it): "
+                        "apt-get install libgmock-dev")
+  endif()
+  add_executable(
+    test_pair_style
+    ${CDEM_FS_HARNESS}/test_pair_style.cpp ${CDEM_FS_HARNESS}/test_main.cpp
+    ${CDEM_FS_HARNESS}/test_config_reader.cpp ${CDEM_FS_HARNESS}/yaml_writer.cpp
+    ${CDEM_FS_HARNESS}/error_stats.cpp)
+  # where the harness finds the input_file of a YAML (its -d option overrides it)
+  target_compile_definitions(test_pair_style PRIVATE TEST_INPUT_FOLDER=${CDEM_FS_DIR})
+  target_include_directories(test_pair_style PRIVATE ${CDEM_FS_HARNESS} ${LAMMPS_SOURCE_DIR}/src
+                                                     ${CDEM_YAML_INCLUDE_DIR})
+  target_link_libraries(test_pair_style PRIVATE lammps GTest::gmock GTest::gtest
+                                                ${CDEM_YAML_LIBRARY})
+  # the harness writes NAME.restart, NAME.data and NAME-coeffs.in into its working folder
+  set(CDEM_FS_WORK ${CMAKE_CURRENT_BINARY_DIR}/force-styles)
+  file(MAKE_DIRECTORY ${CDEM_FS_WORK})
+  file(GLOB CDEM_FS_YAMLS CONFIGURE_DEPENDS ${CDEM_FS_DIR}/*.yaml)
+  foreach(yaml ${CDEM_FS_YAMLS})
+    get_filename_component(name ${yaml} NAME_WE)
+    add_test(NAME forcestyle.${name} COMMAND test_pair_style ${yaml}
+             WORKING_DIRECTORY ${CDEM_FS_WORK})
+    set_tests_properties(forcestyle.${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+                                                       TIMEOUT 300)
+  endforeach()
 endif()
-add_executable(
-  test_pair_style
-  ${CDEM_FS_HARNESS}/test_pair_style.cpp ${CDEM_FS_HARNESS}/test_main.cpp
-  ${CDEM_FS_HARNESS}/test_config_reader.cpp ${CDEM_FS_HARNESS}/yaml_writer.cpp
-  ${CDEM_FS_HARNESS}/error_stats.cpp)
-# where the harness finds the input_file of a YAML (its -d option overrides it)
-target_compile_definitions(test_pair_style PRIVATE TEST_INPUT_FOLDER=${CDEM_FS_DIR})
-target_include_directories(test_pair_style PRIVATE ${CDEM_FS_HARNESS} ${LAMMPS_SOURCE_DIR}/src
-                                                   ${CDEM_YAML_INCLUDE_DIR})
-target_link_libraries(test_pair_style PRIVATE lammps GTest::gmock GTest::gtest
-                                              ${CDEM_YAML_LIBRARY})
-# the harness writes NAME.restart, NAME.data and NAME-coeffs.in into its working folder
-set(CDEM_FS_WORK ${CMAKE_CURRENT_BINARY_DIR}/force-styles)
-file(MAKE_DIRECTORY ${CDEM_FS_WORK})
-file(GLOB CDEM_FS_YAMLS CONFIGURE_DEPENDS ${CDEM_FS_DIR}/*.yaml)
-foreach(yaml ${CDEM_FS_YAMLS})
-  get_filename_component(name ${yaml} NAME_WE)
-  add_test(NAME forcestyle.${name} COMMAND test_pair_style ${yaml}
-           WORKING_DIRECTORY ${CDEM_FS_WORK})
-  set_tests_properties(forcestyle.${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
-                                                     TIMEOUT 300)
-endforeach()
 
 # The Python tests need Debian's numpy, pytest, matplotlib, scipy and vtk: prefer the system interpreter, which has
 # them, over another python3 earlier in PATH.
