@@ -8,6 +8,7 @@
 #include "comm.h"
 #include "error.h"
 #include "fix_platen_bar.h"
+#include "fix_platen_wall.h"
 #include "force.h"
 #include "group.h"
 #include "input.h"
@@ -17,6 +18,7 @@
 #include "variable.h"
 
 #include <cstring>
+#include <limits>
 #include <vector>
 
 using namespace LAMMPS_NS;
@@ -27,8 +29,10 @@ using ConcreteDEM::ParameterError;
 using ConcreteDEM::VelocityTable;
 
 // 1: time origin, displacement (lateral held); 2: and the lateral mode (0 held, 1 free);
-// 3: and 1 with a bar, followed by the bar's state (PlatenBar::state), or 0
-static constexpr double RESTART_FORMAT = 3.0;
+// 3: and 1 with a bar, followed by the bar's state (PlatenBar::state), or 0;
+// 4: after the lateral mode, 1 for face wall followed by its state (PlatenWall::state), or 0,
+//    then the bar's flag and state
+static constexpr double RESTART_FORMAT = 4.0;
 
 /* ---------------------------------------------------------------------- */
 
@@ -44,7 +48,9 @@ FixPlaten::FixPlaten(LAMMPS *lmp, int narg, char **arg) :
   bool outside_given = false;
   std::vector<std::string> table_options;    // given table-only keywords, for messages
   bool shift_given = false;
+  bool lateral_given = false;
   bar = std::make_unique<PlatenBar>(lmp, id);
+  wall = std::make_unique<PlatenWall>(lmp, id);
 
   int iarg = 3;
   while (iarg < narg) {
@@ -80,6 +86,7 @@ FixPlaten::FixPlaten(LAMMPS *lmp, int narg, char **arg) :
       } catch (ParameterError &e) {
         error->all(FLERR, "{}", e.what());
       }
+      lateral_given = true;
       iarg += 2;
     } else if (key == "column") {
       column = utils::inumeric(FLERR, value, false, lmp);
@@ -105,7 +112,8 @@ FixPlaten::FixPlaten(LAMMPS *lmp, int narg, char **arg) :
       outside_given = true;
       iarg += 2;
     } else {
-      const int next = bar->parse(iarg, narg, arg);
+      int next = wall->parse(iarg, narg, arg);
+      if (next == iarg) next = bar->parse(iarg, narg, arg);
       if (next == iarg) error->all(FLERR, "Fix platen: unknown keyword '{}'", key);
       iarg = next;
     }
@@ -141,6 +149,12 @@ FixPlaten::FixPlaten(LAMMPS *lmp, int narg, char **arg) :
                      file, column, table->rows(), table->first_time(), table->last_time());
   }
 
+  // face wall: held and free are the limits of friction, infinite and none
+  wall->create(groupbit, axis,
+               lateral == Lateral::held ? std::numeric_limits<double>::infinity() : 0.0,
+               lateral_given, bar ? bar->side() : 0);
+  if (!wall->is_wall()) wall.reset();
+
   time_origin = update->atime + (update->ntimestep - update->atimestep) * update->dt;
   time_now = shift;
 
@@ -151,15 +165,24 @@ FixPlaten::FixPlaten(LAMMPS *lmp, int narg, char **arg) :
   // the forces are extensive
   extlist = new int[size_vector];
   for (int k = 0; k < size_vector; k++) extlist[k] = (k == 0 || k == PlatenBar::FACE_FORCE);
-  time_integrate = 1;
+  time_integrate = wall ? 0 : 1;    // a face wall moves no element
   time_depend = 1;
   restart_global = 1;
+  if (wall) {
+    restart_peratom = 1;
+    atom->add_callback(Atom::GROW);
+    atom->add_callback(Atom::RESTART);
+  }
 }
 
 /* ---------------------------------------------------------------------- */
 
 FixPlaten::~FixPlaten()
 {
+  if (wall) {
+    atom->delete_callback(id, Atom::GROW);
+    atom->delete_callback(id, Atom::RESTART);
+  }
   delete[] extlist;
 }
 
@@ -168,7 +191,7 @@ FixPlaten::~FixPlaten()
 int FixPlaten::setmask()
 {
   int mask = INITIAL_INTEGRATE | POST_FORCE | MIN_POST_FORCE;
-  if (lateral == Lateral::free) mask |= FINAL_INTEGRATE;
+  if (lateral == Lateral::free && !wall) mask |= FINAL_INTEGRATE;
   return mask;
 }
 
@@ -187,7 +210,7 @@ void FixPlaten::init()
       error->all(FLERR, "Fix platen: variable '{}' of 'velocity v_{}' must be equal-style", varname,
                  varname);
   }
-  check_other_fixes();
+  if (!wall) check_other_fixes();
   reset_dt();
 }
 
@@ -310,7 +333,7 @@ void FixPlaten::lateral_kick()
 
 void FixPlaten::final_integrate()
 {
-  if (lateral == Lateral::free) lateral_kick();
+  if (lateral == Lateral::free && !wall) lateral_kick();
 }
 
 /* ---------------------------------------------------------------------- */
@@ -319,13 +342,20 @@ void FixPlaten::setup(int vflag)
 {
   time_now = platen_time();
   if (bar) {
-    bar->check(groupbit, axis, group->names[igroup]);
+    bar->check(groupbit, axis, group->names[igroup],
+               wall ? wall->stiffness_near(groupbit, displacement) : -1.0);
     post_force(vflag);    // the face velocity follows from the force
-    return;
+  } else {
+    velocity_now = velocity_at(time_now);
+    if (!wall) set_velocities();
+    post_force(vflag);
   }
-  velocity_now = velocity_at(time_now);
-  set_velocities();
-  post_force(vflag);
+  if (wall) {
+    const bigint n = wall->touching();
+    if (comm->me == 0)
+      utils::logmesg(lmp, "Fix platen {}: face wall at {:.9g}, {} elements touch it\n", id,
+                     wall->plane0() + displacement, n);
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -357,6 +387,7 @@ void FixPlaten::initial_integrate(int /*vflag*/)
   time_now = t;
   velocity_now = v;
   displacement += step;
+  if (wall) return;    // the plane moves; the elements move by their own integrator
 
   double **x = atom->x;
   const int *mask = atom->mask;
@@ -405,11 +436,16 @@ double FixPlaten::reduced_force()
 
 void FixPlaten::post_force(int /*vflag*/)
 {
-  measure_force();
+  if (wall) {
+    force_local = wall->apply(groupbit, displacement, update->dt, !update->setupflag);
+    force_reduced = false;
+  } else {
+    measure_force();
+  }
   if (!bar) return;
   bar->face(time_now, reduced_force());
   velocity_now = bar->axial_velocity(time_now);
-  set_velocities();
+  if (!wall) set_velocities();
 }
 
 /* ----------------------------------------------------------------------
@@ -426,6 +462,12 @@ void FixPlaten::min_setup(int vflag)
 
 void FixPlaten::min_post_force(int /*vflag*/)
 {
+  if (wall) {
+    // the plane stands still; its contact forces act, the shear history does not advance
+    force_local = wall->apply(groupbit, displacement, 0.0, false);
+    force_reduced = false;
+    return;
+  }
   measure_force();
   double **f = atom->f;
   const int *mask = atom->mask;
@@ -460,7 +502,12 @@ void FixPlaten::write_restart(FILE *fp)
 {
   if (comm->me == 0) {
     std::vector<double> list = {RESTART_FORMAT, time_origin, displacement,
-                                lateral == Lateral::free ? 1.0 : 0.0, bar ? 1.0 : 0.0};
+                                lateral == Lateral::free ? 1.0 : 0.0, wall ? 1.0 : 0.0};
+    if (wall) {
+      const auto state = wall->state();
+      list.insert(list.end(), state.begin(), state.end());
+    }
+    list.push_back(bar ? 1.0 : 0.0);
     if (bar) {
       const auto state = bar->state();
       list.insert(list.end(), state.begin(), state.end());
@@ -476,7 +523,7 @@ void FixPlaten::write_restart(FILE *fp)
 void FixPlaten::restart(char *buf)
 {
   const auto *list = reinterpret_cast<const double *>(buf);
-  if (list[0] != 1.0 && list[0] != 2.0 && list[0] != RESTART_FORMAT)
+  if (list[0] != 1.0 && list[0] != 2.0 && list[0] != 3.0 && list[0] != RESTART_FORMAT)
     error->all(FLERR, "Fix platen {}: restart data of an unknown format ({})", id, list[0]);
   time_origin = list[1];
   displacement = list[2];
@@ -487,9 +534,22 @@ void FixPlaten::restart(char *buf)
                    "defined with lateral {}: lateral {} applies",
                    id, ConcreteDEM::lateral_name(written), ConcreteDEM::lateral_name(lateral),
                    ConcreteDEM::lateral_name(lateral));
-  const bool written_bar = list[0] >= 3.0 && list[4] == 1.0;
+  // format 4: the face, then the bar
+  int next = 4;
+  const bool written_wall = list[0] >= 4.0 && list[4] == 1.0;
+  if (list[0] >= 4.0) next = 5;
+  if (written_wall != static_cast<bool>(wall))
+    error->all(FLERR,
+               "Fix platen {}: the restart file was written with face {}, the fix is now "
+               "defined with face {}",
+               id, written_wall ? "wall" : "layer", wall ? "wall" : "layer");
+  if (wall) {
+    wall->restore(list + next);
+    next += 2;
+  }
+  const bool written_bar = list[0] >= 3.0 && list[next] == 1.0;
   if (written_bar && bar) {
-    bar->restore(list + 5);
+    bar->restore(list + next + 1);
   } else if (written_bar != static_cast<bool>(bar) && comm->me == 0) {
     error->warning(FLERR,
                    "Fix platen {}: the restart file was written {} a bar, the fix is now defined "
@@ -498,4 +558,53 @@ void FixPlaten::restart(char *buf)
                    bar ? "the bar starts at rest, its gauges record from now on"
                        : "the bar's state is ignored");
   }
+}
+
+/* ----------------------------------------------------------------------
+   face wall: the per-element shear history (fix_platen_wall.cpp)
+------------------------------------------------------------------------- */
+
+void FixPlaten::grow_arrays(int nmax)
+{
+  if (wall) wall->grow_arrays(nmax);
+}
+
+void FixPlaten::copy_arrays(int i, int j, int /*delflag*/)
+{
+  if (wall) wall->copy_arrays(i, j);
+}
+
+void FixPlaten::set_arrays(int i)
+{
+  if (wall) wall->set_arrays(i);
+}
+
+int FixPlaten::pack_exchange(int i, double *buf)
+{
+  return wall ? wall->pack_exchange(i, buf) : 0;
+}
+
+int FixPlaten::unpack_exchange(int nlocal, double *buf)
+{
+  return wall ? wall->unpack_exchange(nlocal, buf) : 0;
+}
+
+int FixPlaten::pack_restart(int i, double *buf)
+{
+  return wall ? wall->pack_restart(i, buf) : 0;
+}
+
+void FixPlaten::unpack_restart(int nlocal, int nth)
+{
+  if (wall) wall->unpack_restart(nlocal, nth);
+}
+
+int FixPlaten::size_restart(int /*nlocal*/)
+{
+  return wall ? PlatenWall::HISTORY + 1 : 0;
+}
+
+int FixPlaten::maxsize_restart()
+{
+  return wall ? PlatenWall::HISTORY + 1 : 0;
 }

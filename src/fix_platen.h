@@ -7,6 +7,9 @@
    lubricated face). Its global vector: the axial force the specimen exerts on the platen (sign
    convention in src/loading.h), the velocity, the displacement and the platen's time; with a
    bar also the gauge strains, the incident stress, the face force and velocity.
+   With face wall (fix_platen_wall.{h,cpp}, wall_contact.h) the platen is instead a rigid
+   plane that touches the group's elements by contact only (push-only, Coulomb friction); the
+   same drivers move the plane, and the elements are integrated by another fix.
 ------------------------------------------------------------------------- */
 
 #ifdef FIX_CLASS
@@ -31,6 +34,7 @@ enum class Lateral;
 namespace LAMMPS_NS {
 
 class PlatenBar;
+class PlatenWall;
 
 class FixPlaten : public Fix {
  public:
@@ -48,6 +52,16 @@ class FixPlaten : public Fix {
   double compute_vector(int) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
+  // face wall: the per-element shear history
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
 
  private:
   int axis;                                             // 0, 1, 2 for x, y, z
@@ -56,10 +70,11 @@ class FixPlaten : public Fix {
   std::unique_ptr<ConcreteDEM::VelocityTable> table;    // velocity table FILE
   std::string varname;                                  // or velocity v_name
   int ivar;
-  std::unique_ptr<PlatenBar> bar;    // or bar input|output
-  double shift;                      // table time at the fix's time origin
-  double time_origin;                // simulation time when the fix was defined
-  double time_now;                   // the platen's time t of the last step (or setup)
+  std::unique_ptr<PlatenBar> bar;      // or bar input|output
+  std::unique_ptr<PlatenWall> wall;    // face wall (nullptr: face layer)
+  double shift;                        // table time at the fix's time origin
+  double time_origin;                  // simulation time when the fix was defined
+  double time_now;                     // the platen's time t of the last step (or setup)
   double velocity_now;
   double displacement;    // along +axis since the time origin
   double force_local;     // this rank's part of the axial force

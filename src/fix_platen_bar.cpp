@@ -336,16 +336,37 @@ void PlatenBar::check_side(int groupbit, int axis)
   }
 }
 
-void PlatenBar::check(int groupbit, int axis, const char *group_name)
+int PlatenBar::side() const
 {
-  if (!side_checked) {
+  return bar->end() == BarEnd::input ? -direction : direction;
+}
+
+void PlatenBar::check(int groupbit, int axis, const char *group_name, double wall_k)
+{
+  const bool wall = wall_k >= 0.0;
+  if (!side_checked && !wall) {
     check_side(groupbit, axis);
     side_checked = true;
   }
-  bool known = false;
-  const double k = stiffness_behind(groupbit, axis, known);
+  bool known = wall;
+  const double k = wall ? wall_k : stiffness_behind(groupbit, axis, known);
   if (comm->me != 0) return;
   const double Z = bar->material().impedance();
+  if (wall) {
+    const double a = ConcreteDEM::coupling_number(bar->material(), k, update->dt);
+    utils::logmesg(lmp,
+                   "Fix platen {}: bar coupling: contact springs of the face wall to the "
+                   "elements of group {} within one radius of it k = {:.6g} N/m, k dt / Z = "
+                   "{:.6g} (stable below 2)\n",
+                   id, group_name, k, a);
+    if (a >= ConcreteDEM::COUPLING_LIMIT)
+      error->warning(FLERR,
+                     "Fix platen {}: the bar coupling may be unstable: k dt / Z = {:.6g} >= 2 "
+                     "(k = {:.6g} N/m, dt = {:.6g} s, Z = {:.6g} kg/s); reduce the time step "
+                     "below {:.6g} s",
+                     id, a, k, update->dt, Z, ConcreteDEM::COUPLING_LIMIT * Z / k);
+    return;
+  }
   if (!known) {
     utils::logmesg(lmp,
                    "Fix platen {}: bar coupling: no pair concrete links to estimate the "

@@ -60,8 +60,11 @@ class PlatenBar : protected Pointers {
   double output(int n) const;
 
   // the setup checks: the stiffness behind the face (pair concrete's links that join the
-  // platen's group to other elements) against the bar's impedance, and (once) the side
-  void check(int groupbit, int axis, const char *group_name);
+  // platen's group to other elements, or wall_k >= 0 for a face wall: its contact springs)
+  // against the bar's impedance, and (once) the side
+  void check(int groupbit, int axis, const char *group_name, double wall_k = -1.0);
+  // the side of the specimen the bar's face is on along the axis: -1 below, +1 above
+  int side() const;
 
   std::vector<double> state() const;
   // restores a state(); the restart buffer's size is not known, the state holds its length
