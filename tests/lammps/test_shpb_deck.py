@@ -21,7 +21,8 @@ import pytest
 
 from concretedem import dispersion, shpb, shpb_lab
 from concretedem.lammpsio import read_ave_time, read_dump
-from lmprun import run_deck
+from concretedem.specimen import read_sphere_data
+from lmprun import LammpsError, run_deck
 
 ROOT = Path(__file__).resolve().parents[2]
 DECK = ROOT / "examples" / "shpb" / "in.shpb"
@@ -144,3 +145,50 @@ def test_two_ranks_give_the_serial_curve(tmp_path, specimen):
     assert p2["t"] == p1["t"]
     steps = [read_dump(r.path("dump_s50"))[0]["timestep"] for r in (one, two)]
     assert steps[0] == steps[1]
+
+
+def test_wall_faces_with_friction_and_a_longer_rise(tmp_path, specimen):
+    """face wall: rigid faces in contact (fix platen face wall) that only push; the friction
+    reaches the fixes; the striker pulse rises over `rise` as a half cosine (at rise / 2 the
+    incident stress is half of rho_b c_b V0 / 2); the strain's length is the specimen's."""
+    rise = 20e-6
+    run = shpb_run(tmp_path, specimen, face="wall", friction=0.1, rise=rise)
+    log = (tmp_path / "run.log").read_text()
+    assert "face wall at z" in log and "friction 0.1" in log
+    assert run.info["face"] == "wall" and float(run.info["friction"]) == 0.1
+    assert float(run.info["deformable_length"]) == pytest.approx(L_S, rel=1e-12)
+    s = run.series
+    # push-only: the compressive face forces are never negative
+    assert s["v_F_in"].min() >= 0.0 and s["v_F_out"].min() >= 0.0
+    assert shpb_lab.peak(run.curves)["sigma"] > 50e6
+    c_b = math.sqrt(200e9 / 7800)
+    sigma_0 = 7800 * c_b * 20.0 / 2
+    t = s["v_t"] - run.info["foot"]
+    assert np.interp(rise / 2, t, s["v_sigma_i"]) == pytest.approx(sigma_0 / 2, rel=2e-3)
+    assert np.interp(rise, t, s["v_sigma_i"]) == pytest.approx(sigma_0, rel=2e-3)
+
+
+def test_layer_faces_have_a_deformable_length_between_the_layers(tmp_path, specimen):
+    """face layer (the default): the deck writes the gap between the layers' innermost
+    element centres, computed here from the data file and the layer thickness (the largest
+    radius)."""
+    run = shpb_run(tmp_path, specimen, stop_fraction=0.9, lateral="free")
+    assert run.info["face"] == "layer" and run.info["lateral"] == "free"
+    log = (tmp_path / "run.log").read_text()
+    assert "lateral free" in log
+    atoms = read_sphere_data(specimen)
+    z, radius = atoms["x"][:, 2], atoms["diameter"] / 2
+    layer = radius.max()
+    bottom, top = z.min() + layer, z.max() - layer
+    gap = z[z >= top].min() - z[z <= bottom].max()
+    assert float(run.info["deformable_length"]) == pytest.approx(gap, rel=1e-9)
+    assert gap < L_S
+
+
+def test_a_friction_coefficient_needs_wall_faces(tmp_path, specimen):
+    with pytest.raises(LammpsError) as err:
+        shpb_run(tmp_path, specimen, friction=0.2)
+    assert "friction 0.2: a friction coefficient needs face wall" in err.value.log
+    with pytest.raises(LammpsError) as err:
+        shpb_run(tmp_path, specimen, face="plane")
+    assert "face must be layer or wall, not plane" in err.value.log

@@ -179,3 +179,17 @@ def test_a_bad_shear_rupture_stops_the_deck_with_a_message(work):
     with pytest.raises(LammpsError) as err:
         spall_run(work, 1, "rate", tend=1e-6, shear_rupture="maybe")
     assert "shear_rupture must be yes or no, not maybe" in err.value.log
+
+
+def test_wall_face_pushes_the_specimen_at_the_table_velocity(work):
+    """face wall: the rigid face follows BE16.table (velocity and its integral), touches the
+    specimen by contact only (the force of the specimen on it never pulls it towards +z) and
+    names the run."""
+    spall_run(work, 1, "rate", tend=TEND, face="wall", friction=0.3)
+    run = [r for r in read_thermo(work / "BE16-rate-wall-f0.3.log") if "f_load[1]" in r][-1]
+    log = (work / "BE16-rate-wall-f0.3.log").read_text()
+    assert "face wall at z" in log and "friction 0.3" in log
+    t, v = np.loadtxt(EXAMPLE / "BE16.table", comments="#", unpack=True, usecols=(0, 1))
+    np.testing.assert_allclose(run["f_load[2]"], np.interp(run["Time"], t, v), rtol=1e-9,
+                               atol=1e-12)
+    assert np.all(run["f_load[1]"] <= 0.0) and run["f_load[1]"].min() < 0.0
