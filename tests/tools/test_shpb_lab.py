@@ -297,3 +297,83 @@ def test_cdem_shpb_refuses_a_file_that_is_not_an_info_file(run_dir):
     (folder / "bad.info").write_text("test ms2b\nmodel inertia\n")
     proc = cdem("shpb", "bad.info", cwd=folder)
     assert proc.returncode == 2 and "not an in.shpb .info file" in proc.stderr
+
+
+def rewrite_info(folder, **changes):
+    path = folder / "ms9x_inertia.info"
+    lines = [line for line in path.read_text().splitlines()
+             if line.split()[0] not in changes]
+    lines += [f"{k} {v}" for k, v in changes.items()]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_equilibrium_rate_spread_and_deformable_length(run_dir):
+    """F_in = A sigma (1 + d), F_out = A sigma (1 - d): Delta = 2 (F_in - F_out) / (F_in +
+    F_out) = 2 d = 10 %, over the 5 % limit; edot = a + b t from t_p / 3 (half the peak) to t_p:
+    min a + b t_p / 3, max a + b t_p, spread their difference over the mean; Eq. 7 over a
+    deformable length l_d scales the rates and strains by l_s / l_d."""
+    folder, _ = run_dir
+    l_d = 0.0304
+    rewrite_info(folder, deformable_length=l_d, face="layer", lateral="held", friction=-1)
+    run = shpb_lab.load_run(folder / "ms9x_inertia")
+    c = run.curves
+    loaded = 0.5 * np.abs(c["F_in"] + c["F_out"]) > 0.5 * np.abs(c["F_in"] + c["F_out"]).max()
+    np.testing.assert_allclose(c["equilibrium"][loaded], 2 * D, rtol=1e-9)
+    s = shpb_lab.rate_spread(c)
+    lo, hi = A_RATE + B_RATE * T_P / 3, A_RATE + B_RATE * T_P
+    mean = A_RATE + B_RATE * (T_P / 3 + T_P) / 2
+    assert s["min"] == pytest.approx(lo, abs=B_RATE * 1.01 * DT)
+    assert s["max"] == pytest.approx(hi, abs=B_RATE * 1.01 * DT)
+    assert s["spread"] == pytest.approx((hi - lo) / mean, rel=5e-3)
+    np.testing.assert_allclose(c["strain_deformable"], c["strain"] * L_S / l_d, rtol=1e-12)
+    proc = cdem("shpb", "ms9x_inertia", "--prefix", "lab", cwd=folder)
+    assert proc.returncode == 0, proc.stderr
+    (row,) = shpb_lab.read_table_csv(folder / "lab_results.csv")
+    assert row["faces"] == "layer held"
+    assert float(row["equilibrium 2(F_in-F_out)/(F_in+F_out) at peak (%)"]) == pytest.approx(
+        100 * 2 * D, rel=1e-3)
+    assert row["out of equilibrium at peak (over 5 %)"] == "yes"
+    assert float(row["strain-rate spread (%)"]) == pytest.approx(100 * (hi - lo) / mean,
+                                                                 rel=5e-3)
+    assert float(row["deformable length (mm)"]) == pytest.approx(1e3 * l_d)
+    strain_peak = A_RATE * T_P + 0.5 * B_RATE * T_P ** 2
+    assert float(row["strain at peak"]) == pytest.approx(strain_peak, rel=1e-3)
+    assert float(row["strain at peak over the deformable length"]) == pytest.approx(
+        strain_peak * L_S / l_d, rel=1e-3)
+    assert float(row["plateau strain rate over the deformable length (1/s)"]) == \
+        pytest.approx(mean * L_S / l_d, rel=2e-3)
+    assert "OUT OF EQUILIBRIUM at the peak" in proc.stdout
+
+
+def test_faces_label_says_how_the_faces_met_the_specimen():
+    assert shpb_lab.faces_label({}) == "layer held"
+    assert shpb_lab.faces_label({"face": "layer", "lateral": "free", "friction": -1}) == \
+        "layer free"
+    assert shpb_lab.faces_label({"face": "wall", "lateral": "held", "friction": 0.1}) == \
+        "wall mu 0.1"
+    assert shpb_lab.faces_label({"face": "wall", "lateral": "held", "friction": -1}) == \
+        "wall mu inf"
+    assert shpb_lab.faces_label({"face": "wall", "lateral": "free", "friction": -1}) == \
+        "wall mu 0"
+
+
+def test_a_run_in_equilibrium_is_not_flagged(run_dir):
+    """F_out = F_in (1 - e)/(1 + e) gives Delta = 2 e: 4 % for e = 0.02, within the limit."""
+    folder, _ = run_dir
+    series = folder / "ms9x_inertia.txt"
+    header = series.read_text().splitlines()[:2]
+    data = np.loadtxt(series)
+    names = header[1].split()[1:]
+    i_in, i_out = names.index("v_F_in"), names.index("v_F_out")
+    e = 0.02
+    data[:, i_out] = data[:, i_in] * (1 - e) / (1 + e)
+    with open(series, "w") as fh:
+        fh.write("\n".join(header) + "\n")
+        np.savetxt(fh, data, fmt="%.12g")
+    proc = cdem("shpb", "ms9x_inertia", "--prefix", "lab", cwd=folder)
+    assert proc.returncode == 0, proc.stderr
+    (row,) = shpb_lab.read_table_csv(folder / "lab_results.csv")
+    assert float(row["equilibrium 2(F_in-F_out)/(F_in+F_out) at peak (%)"]) == pytest.approx(
+        100 * 2 * e, rel=1e-3)
+    assert row["out of equilibrium at peak (over 5 %)"] == "no"
+    assert "out of equilibrium" not in proc.stdout

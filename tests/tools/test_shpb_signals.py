@@ -368,3 +368,63 @@ def test_register_adds_the_signals_subcommand():
     args = top.parse_args(["signals", "x.txt", *BAR_ARGS])
     assert args.command == "signals" and args.func is shpb_signals.main
     assert args.bar_E == 200e9 and not args.no_dispersion
+
+
+# ---------------------------------------------------------------------------------------------
+# the record's length and the dispersion correction
+
+def slowest_group_velocity_ratio(nu):
+    """min c_g / c0 of the first mode, c_g = c + k dc/dk, from the direct root solver at
+    wavelengths around the minimum (no table), by central differences in K = k a."""
+    K = np.linspace(0.6, 4.0, 341)
+    xi = dispersion.first_mode_ratio_at_wavelength(K / (2 * np.pi), nu)
+    return float(np.min(xi + K * np.gradient(xi, K)))
+
+
+def test_slowest_group_velocity_of_the_first_mode():
+    g = slowest_group_velocity_ratio(NU_B)
+    assert dispersion.minimum_group_velocity_ratio(NU_B) == pytest.approx(g, rel=2e-3)
+    assert 0.35 < g < 0.42          # about 0.38 c0 for steel: 2.6 L_g / c0 of shift
+    assert dispersion.minimum_group_velocity(dispersion.Bar(E_B, RHO_B, None, D_B / 2)) == C_B
+
+
+def _loading_end_at_the_face(threshold=0.05):
+    eps_i = face_waves_of_elastic_specimen(T)[0]
+    k = int(np.argmax(eps_i))
+    below = np.nonzero(eps_i[k:] < threshold * eps_i[k])[0][0]
+    return T[k + below - 1]
+
+
+def test_a_record_that_ends_within_the_dispersion_window_is_warned_about(tmp_path, capsys):
+    record = gauge_record(tmp_path / "rec.txt", BAR.phase_velocity)
+    window = max(L_IN, L_OUT) / (C_B * slowest_group_velocity_ratio(NU_B))
+    required = _loading_end_at_the_face() + window
+    # the whole record (3 ms) covers the loading (ends 1.21 ms) and the window (0.78 ms)
+    assert required < T[-1]
+    assert shpb_signals.main(args_for(record, "--out", str(tmp_path / "full"))) == 0
+    assert "warning" not in capsys.readouterr().err
+    # cut 0.3 ms after the loading at the faces: within the window
+    rows = np.loadtxt(record)
+    cut = rows[rows[:, 0] <= _loading_end_at_the_face() + 0.3e-3]
+    short = tmp_path / "short.txt"
+    np.savetxt(short, cut, fmt="%.12e")
+    assert shpb_signals.main(args_for(short, "--out", str(tmp_path / "short"))) == 0
+    err = capsys.readouterr().err
+    assert "shpb signals: warning: the record ends at" in err
+    until = float(err.split("Record until ")[1].split(" s")[0])
+    assert until == pytest.approx(required, abs=2 * DT)
+    longer = float(err.split(" s more")[0].split(", ")[-1])
+    assert longer == pytest.approx(required - cut[-1, 0], abs=2 * DT)
+    assert "WARNING: the record ends at" in (tmp_path / "short.signals.txt").read_text()
+    # without the correction nothing is shifted at other speeds: no warning
+    assert shpb_signals.main(args_for(short, "--out", str(tmp_path / "plain"),
+                                      "--no-dispersion")) == 0
+    assert "warning" not in capsys.readouterr().err
+
+
+def test_equilibrium_measure_is_twice_the_difference_over_the_sum():
+    F_in = np.array([0.0, 1.0, 100.0, 100.0, 100.0])
+    F_out = np.array([0.0, 0.0, 100.0, 90.0, 110.0])
+    d = shpb.equilibrium(F_in, F_out)
+    assert np.isnan(d[0]) and np.isnan(d[1])        # mean force below 5 % of its maximum
+    np.testing.assert_allclose(d[2:], [0.0, 20.0 / 190.0, -20.0 / 210.0], rtol=1e-15)

@@ -206,6 +206,22 @@ def first_mode_ratio_at_wavelength(a_over_lambda, nu):
     return np.array(out) if np.ndim(a_over_lambda) else out[0]
 
 
+@functools.lru_cache(maxsize=16)
+def minimum_group_velocity_ratio(nu):
+    """The smallest group velocity c_g / c0 = d(omega a / c0) / d(k a) of the first mode for
+    Poisson's ratio nu (over the whole branch of first_mode_table; central differences)."""
+    K, _, omega = first_mode_table(round(float(nu), 12))
+    return float(np.min(np.gradient(2.0 * np.pi * omega, K)))
+
+
+def minimum_group_velocity(bar):
+    """The bar's smallest first-mode group velocity (m/s): the slowest a wave packet travels
+    in it; c0 without dispersion (bar.nu None)."""
+    if bar.nu is None:
+        return bar.c0
+    return bar.c0 * minimum_group_velocity_ratio(bar.nu)
+
+
 class Bar:
     """An elastic bar: E (Pa), rho (kg/m^3), nu (None if no dispersion is wanted), radius (m);
     c0 (m/s), area (m^2) and the first-mode c(f)."""

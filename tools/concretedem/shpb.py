@@ -36,7 +36,17 @@ rates from the start of the incident pulse at the input face)
 - three-wave: sigma_3 = (F_in + F_out) / (2 A_s), edot_3 = (V_in - V_out) / l_s
   = c_b (eps_i - eps_r - eps_t) / l_s (Eq. 7, 8);
 - equilibrium ratio R = F_out / F_in (1 in equilibrium), NaN where |F_in| is below 5 % of its
-  maximum (the ratio of two small numbers says nothing).
+  maximum (the ratio of two small numbers says nothing);
+- equilibrium measure Delta = 2 (F_in - F_out) / (F_in + F_out) (0 in equilibrium; the usual
+  criterion asks |Delta| <= EQUILIBRIUM_LIMIT = 5 %), NaN where the mean face force
+  (F_in + F_out) / 2 is below 5 % of its maximum.
+
+Record length with the dispersion correction (record_length_check): the reflected and
+transmitted waves are shifted back from the gauges to the faces, their slow components (the
+first mode's group velocity falls to about 0.38 c_b) by up to L_g / c_g,min. A record that ends
+while a pulse is still on has a step at its end, and the shift carries its ringing over the last
+L_g / c_g,min of the faces' signals: the record must run on that long after the loading at the
+faces has ended (the end of the incident pulse at the input face).
 """
 
 from dataclasses import dataclass
@@ -45,6 +55,8 @@ import numpy as np
 
 from . import dispersion
 
+# |Delta| above this fraction: the specimen is not in equilibrium (the common 5 % criterion)
+EQUILIBRIUM_LIMIT = 0.05
 # A row's time step may differ from the mean step by this fraction (times printed with a few
 # digits, e.g. by LAMMPS's fix ave/time) before the record counts as not uniformly sampled.
 SAMPLING_TOLERANCE = 0.01
@@ -251,6 +263,35 @@ def equilibrium_ratio(F_in, F_out, floor=0.05):
     return R
 
 
+def equilibrium(F_in, F_out, floor=0.05):
+    """Delta = 2 (F_in - F_out) / (F_in + F_out), NaN where |F_in + F_out| / 2 < floor x its
+    maximum."""
+    F_in, F_out = np.asarray(F_in, dtype=float), np.asarray(F_out, dtype=float)
+    mean = 0.5 * (F_in + F_out)
+    out = np.full(mean.shape, np.nan)
+    if mean.size == 0 or np.max(np.abs(mean)) == 0.0:
+        return out
+    ok = np.abs(mean) >= floor * np.max(np.abs(mean))
+    out[ok] = (F_in[ok] - F_out[ok]) / mean[ok]
+    return out
+
+
+def record_length_check(faces, bar, gauge_in, gauge_out, dispersion_correction=True,
+                        threshold=0.05):
+    """Is the record long enough for the dispersion correction (module docstring)? Returns a
+    dict: window = max(L_g) / c_g,min (s; 0 without the correction), loading_end (the end of
+    the incident pulse at the input face, pulse_end of faces.eps_i), record_end (the last
+    time), required_end = loading_end + window, ok = record_end >= required_end."""
+    t = faces.time
+    window = 0.0
+    if dispersion_correction:
+        window = max(gauge_in, gauge_out) / dispersion.minimum_group_velocity(bar)
+    loading_end = pulse_end(t, faces.eps_i, threshold)
+    required = loading_end + window
+    return {"window": window, "loading_end": loading_end, "record_end": float(t[-1]),
+            "required_end": required, "ok": bool(t[-1] >= required)}
+
+
 def integral_from(time, rate, t0):
     """The integral of rate from the first sample at or after t0 (trapezoids on the grid;
     zero up to that sample)."""
@@ -281,6 +322,7 @@ def wave_analyses(faces, bar, specimen_length, specimen_area, start_time=None):
     three = three_wave(t, q["F_in"], q["F_out"], q["V_in"], q["V_out"], l_s, A_s, start_time)
     q.update({f"{key}_3": three[key] for key in ("sigma", "edot", "strain")})
     q["R"] = three["R"]
+    q["equilibrium"] = three["equilibrium"]
     q["start_time"] = start_time
     return q
 
@@ -288,14 +330,14 @@ def wave_analyses(faces, bar, specimen_length, specimen_area, start_time=None):
 def three_wave(time, F_in, F_out, V_in, V_out, specimen_length, specimen_area, start_time):
     """The three-wave stress, strain rate and strain of the specimen from the face forces and
     velocities (Eq. 8 and 7; signs in the module docstring): sigma = (F_in + F_out) / (2 A_s),
-    edot = (V_in - V_out) / l_s, strain = the integral of edot from start_time, and
-    R = F_out / F_in. The one place of these formulas: wave_analyses (gauge records) and
+    edot = (V_in - V_out) / l_s, strain = the integral of edot from start_time,
+    R = F_out / F_in and equilibrium = 2 (F_in - F_out) / (F_in + F_out). The one place of these formulas: wave_analyses (gauge records) and
     concretedem.shpb_lab (the face quantities a deck reports) use it."""
     F_in, F_out = np.asarray(F_in, dtype=float), np.asarray(F_out, dtype=float)
     edot = (np.asarray(V_in, dtype=float) - np.asarray(V_out, dtype=float)) / specimen_length
     return {"sigma": (F_in + F_out) / (2 * specimen_area), "edot": edot,
             "strain": integral_from(np.asarray(time, dtype=float), edot, start_time),
-            "R": equilibrium_ratio(F_in, F_out)}
+            "R": equilibrium_ratio(F_in, F_out), "equilibrium": equilibrium(F_in, F_out)}
 
 
 def platen_tables(time, V_in, V_out, origin, direction=+1):
@@ -344,6 +386,7 @@ SIGNAL_COLUMNS = (
     ("strain_1", "strain_1", "-", 1.0), ("strain_2", "strain_2", "-", 1.0),
     ("strain_3", "strain_3", "-", 1.0),
     ("R", "R", "-", 1.0),
+    ("equilibrium", "equilibrium", "-", 1.0),
 )
 
 
@@ -364,9 +407,11 @@ def write_signals(path, faces, analyses, comments=()):
 
 def read_signals(path):
     """The signals file of write_signals back: dict column name -> array (SI, stress in MPa as
-    written)."""
+    written). Files written before the equilibrium column existed lack it."""
     names = [name for _, name, _, _ in SIGNAL_COLUMNS]
     data = np.loadtxt(path, comments="#", ndmin=2)
+    if data.shape[1] == len(names) - 1:
+        names = names[:-1]
     if data.shape[1] != len(names):
         raise ValueError(f"{path}: {data.shape[1]} columns, {len(names)} expected")
     return {n: data[:, k] for k, n in enumerate(names)}

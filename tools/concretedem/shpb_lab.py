@@ -15,6 +15,15 @@ Definitions (doc/tools.md, "shpb", repeats them)
 - plateau strain rate: the mean of edot over the loading branch that sets the peak, from the
   first time sigma reaches PLATEAU_FROM x its peak to the time of the peak, i.e.
   (strain(t_peak) - strain(t_from)) / (t_peak - t_from);
+- strain-rate spread: the smallest and largest edot over the same branch and
+  (max - min) / plateau rate: a constant rate gives 0;
+- equilibrium: Delta = 2 (F_in - F_out) / (F_in + F_out) (shpb.equilibrium), flagged where
+  |Delta| > shpb.EQUILIBRIUM_LIMIT (5 %) at the peak;
+- deformable length: the part of the specimen that deforms between the faces, the deck's
+  `deformable_length` (the specimen's length with wall faces, the gap between the layers'
+  innermost element centres with layer faces; the specimen's length for runs that do not
+  give it); strain_deformable and edot_deformable are Eq. 7 over it, beside Eq. 7 over the
+  specimen's length;
 - DIF: peak / fc, fc the static compressive strength of the concrete (by default the one
   measured on the assembly, the 'measured:' line of the parameter file's header);
 - damage statistics of a snapshot: r = the distance of an element's centre from the
@@ -124,26 +133,41 @@ def load_run(run):
     return r
 
 
+def deformable_length(info):
+    """The run's deformable length (m): the deck's deformable_length, else its length."""
+    return float(info.get("deformable_length", info["length"]))
+
+
 def lab_curves(series, info):
     """Eq. 7 and 8 from the face quantities of the series: dict of arrays t (s, from the
     foot), sigma (Pa), edot (1/s), strain, R (F_out / F_in, nan where |F_in| is small),
-    F_in, F_out (N), V_in, V_out (m/s), broken (links), created (links)."""
+    equilibrium (Delta, nan where the face forces are small), edot_deformable,
+    strain_deformable (Eq. 7 over the deformable length), F_in, F_out (N), V_in, V_out (m/s),
+    broken (links), created (links)."""
     length, diameter, foot = (float(info[k]) for k in ("length", "diameter", "foot"))
     area = math.pi * diameter ** 2 / 4
     t = np.asarray(series["v_t"], dtype=float) - foot
     three = shpb.three_wave(t, series["v_F_in"], series["v_F_out"], series["v_V_in"],
                             series["v_V_out"], length, area, 0.0)
+    real = shpb.three_wave(t, series["v_F_in"], series["v_F_out"], series["v_V_in"],
+                           series["v_V_out"], deformable_length(info), area, 0.0)
     return {"t": t, "sigma": three["sigma"], "edot": three["edot"], "strain": three["strain"],
-            "R": three["R"], "F_in": series["v_F_in"], "F_out": series["v_F_out"],
+            "R": three["R"], "equilibrium": three["equilibrium"],
+            "edot_deformable": real["edot"], "strain_deformable": real["strain"],
+            "F_in": series["v_F_in"], "F_out": series["v_F_out"],
             "V_in": series["v_V_in"], "V_out": series["v_V_out"],
             "broken": series["c_links[3]"], "created": series["c_links[1]"]}
 
 
+PEAK_KEYS = ("t", "sigma", "strain", "edot", "R", "broken", "equilibrium", "strain_deformable",
+             "edot_deformable")
+
+
 def peak(curves):
-    """The peak: dict index, t, sigma, strain, edot, R, broken (at the largest sigma)."""
+    """The peak: dict index and the values of PEAK_KEYS at the largest sigma (those the
+    curves hold)."""
     k = int(np.argmax(curves["sigma"]))
-    return {"index": k, **{key: float(curves[key][k])
-                           for key in ("t", "sigma", "strain", "edot", "R", "broken")}}
+    return {"index": k, **{key: float(curves[key][k]) for key in PEAK_KEYS if key in curves}}
 
 
 def plateau_rate(curves, fraction=PLATEAU_FROM):
@@ -156,6 +180,35 @@ def plateau_rate(curves, fraction=PLATEAU_FROM):
         raise InputError("the stress reaches its peak at once: no loading branch to average")
     dt = t[k_peak] - t[k_from]
     return (strain[k_peak] - strain[k_from]) / dt, float(t[k_from]), float(t[k_peak])
+
+
+def rate_spread(curves, fraction=PLATEAU_FROM, key="edot"):
+    """dict min, max (1/s): the extreme strain rates from the first time sigma reaches
+    fraction x its peak to the peak (the branch of plateau_rate), and spread =
+    (max - min) / the plateau rate of that branch."""
+    sigma = curves["sigma"]
+    k_peak = int(np.argmax(sigma))
+    k_from = int(np.argmax(sigma >= fraction * sigma[k_peak]))
+    if k_from >= k_peak:
+        raise InputError("the stress reaches its peak at once: no loading branch to average")
+    rate = np.asarray(curves[key][k_from:k_peak + 1], dtype=float)
+    mean = (curves["strain" + key[4:]][k_peak] - curves["strain" + key[4:]][k_from]) / (
+        curves["t"][k_peak] - curves["t"][k_from])
+    lo, hi = float(rate.min()), float(rate.max())
+    return {"min": lo, "max": hi, "mean": float(mean), "spread": (hi - lo) / mean}
+
+
+def faces_label(info):
+    """How the run's faces met the specimen: 'layer held', 'layer free', 'wall mu 0.1', 'wall
+    inf' (held wall faces), 'wall 0' (free); 'layer held' for runs that do not say."""
+    face = str(info.get("face", "layer"))
+    lateral = str(info.get("lateral", "held"))
+    friction = float(info.get("friction", -1))
+    if face == "wall":
+        if friction >= 0:
+            return f"wall mu {friction:g}"
+        return "wall mu inf" if lateral == "held" else "wall mu 0"
+    return f"layer {lateral}"
 
 
 def static_strength(potential, which="measured"):
@@ -256,12 +309,21 @@ def compare_faces(run, signals, window=None):
 TABLE = (
     ("run", "run", "{}"), ("test", "test", "{}"), ("model", "model", "{}"),
     ("striker", "striker V0 (m/s)", "{:.4g}"),
+    ("faces", "faces", "{}"),
     ("plateau_rate", "plateau strain rate (1/s)", "{:.4g}"),
+    ("edot_min", "min strain rate from half peak to peak (1/s)", "{:.4g}"),
+    ("edot_max", "max strain rate from half peak to peak (1/s)", "{:.4g}"),
+    ("rate_spread", "strain-rate spread (%)", "{:.3g}"),
     ("edot_peak", "strain rate at peak (1/s)", "{:.4g}"),
     ("peak", "peak stress (MPa)", "{:.5g}"),
     ("strain_peak", "strain at peak", "{:.4g}"),
+    ("deformable_length", "deformable length (mm)", "{:.4g}"),
+    ("strain_peak_deformable", "strain at peak over the deformable length", "{:.4g}"),
+    ("plateau_rate_deformable", "plateau strain rate over the deformable length (1/s)", "{:.4g}"),
     ("t_peak", "time to peak (us)", "{:.4g}"),
     ("R_peak", "R at peak", "{:.3f}"),
+    ("equilibrium_peak", "equilibrium 2(F_in-F_out)/(F_in+F_out) at peak (%)", "{:.3g}"),
+    ("equilibrium_flag", "out of equilibrium at peak (over 5 %)", "{}"),
     ("fc", "fc (MPa)", "{:.4g}"),
     ("dif", "DIF", "{:.3f}"),
     ("dif_ceb", "CEB DIF at the plateau rate", "{:.3f}"),
@@ -284,11 +346,22 @@ def results_row(run, fc):
     c = run.curves
     p = peak(c)
     rate, _, _ = plateau_rate(c)
+    spread = rate_spread(c)
+    real = rate_spread(c, key="edot_deformable")
     row = {key: None for key, _, _ in TABLE}
+    delta = p["equilibrium"]
     row.update(run=run.name, test=run.info["test"], model=run.info["model"],
                striker=None if run.tables else run.info.get("striker"),
-               plateau_rate=rate, edot_peak=p["edot"], peak=p["sigma"] * 1e-6,
-               strain_peak=p["strain"], t_peak=p["t"] * 1e6, R_peak=p["R"], fc=fc * 1e-6,
+               faces=faces_label(run.info), plateau_rate=rate, edot_min=spread["min"],
+               edot_max=spread["max"], rate_spread=100 * spread["spread"],
+               edot_peak=p["edot"], peak=p["sigma"] * 1e-6, strain_peak=p["strain"],
+               deformable_length=1e3 * deformable_length(run.info),
+               strain_peak_deformable=p["strain_deformable"],
+               plateau_rate_deformable=real["mean"],
+               t_peak=p["t"] * 1e6, R_peak=p["R"], equilibrium_peak=100 * delta,
+               equilibrium_flag=("" if not np.isfinite(delta) else
+                                 "yes" if abs(delta) > shpb.EQUILIBRIUM_LIMIT else "no"),
+               fc=fc * 1e-6,
                dif=p["sigma"] / fc, dif_ceb=float(ceb_compression_dif(rate, fc)),
                broken_peak=100 * p["broken"] / c["created"][p["index"]])
     radius = 0.5 * float(run.info["diameter"])

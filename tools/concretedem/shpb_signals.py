@@ -158,6 +158,13 @@ def run(args):
              f"specimen l_s = {args.specimen_length:g} m, diameter {args.specimen_diameter:g} m;"
              " compression positive (doc/shpb_signals.md)",
              f"start of the incident pulse at the input face: t = {q['start_time']:.9e} s"]
+    # (windowed pulses end at zero: no step at the record's end to ring)
+    length = shpb.record_length_check(faces, bar, args.gauge_in, args.gauge_out,
+                                      not args.no_dispersion, args.threshold)
+    if not length["ok"] and not args.window:
+        note = record_length_warning(length, faces.time[0])
+        print(f"shpb signals: warning: {note}", file=sys.stderr)
+        about.append(f"WARNING: {note}")
     paths = [f"{prefix}.signals.txt", f"{prefix}.input.table", f"{prefix}.output.table"]
     shpb.write_signals(paths[0], faces, q, about)
     tin, tout = shpb.platen_tables(faces.time, q["V_in"], q["V_out"], origin, direction)
@@ -175,6 +182,18 @@ def run(args):
         paths.append(f"{prefix}.png")
         plot(paths[-1], faces, q)
     return paths
+
+
+def record_length_warning(length, start):
+    """The text of the warning of a record too short for the dispersion correction
+    (shpb.record_length_check's dict; start: the record's first time)."""
+    w, end, need = length["window"], length["record_end"], length["required_end"]
+    return (f"the record ends at {end:.6g} s, within the dispersion window of the loading: "
+            f"the shift to the faces carries the ringing of the record's end over its last "
+            f"{w:.6g} s (max gauge distance / slowest group velocity), after "
+            f"{end - w:.6g} s, and the loading at the faces lasts until "
+            f"{length['loading_end']:.6g} s. Record until {need:.6g} s at least "
+            f"({need - start:.6g} s long, {need - end:.6g} s more), or window the pulses.")
 
 
 def plot(path, faces, q):

@@ -12,7 +12,8 @@ file) and writes, with PREFIX = --prefix:
     PREFIX_damage.png          axial cuts coloured by damage at sigma = 50 MPa and at the peak
                                (the paper's Fig. 8), for the --maps runs
     PREFIX_results.csv, .md    the results table (one row per run)
-    RUN.curves.csv             per run: t, sigma, edot, strain, R
+    RUN.curves.csv             per run: t, sigma, edot, strain, R, equilibrium, strain over
+                               the deformable length
 
 The static strength fc is the one measured on the assembly as recorded in the header of the
 run's parameter file (--fc-source target: the target fc; --fc PA: a given value). The plateau
@@ -77,11 +78,21 @@ def run(args):
     for r, row in zip(runs, rows):
         write_curves(r)
         print(f"{r.name}: peak {row['peak']:.5g} MPa at strain {row['strain_peak']:.4g} "
-              f"({row['t_peak']:.3g} us), plateau strain rate {row['plateau_rate']:.4g} 1/s, "
-              f"DIF {row['dif']:.3f} (CEB {row['dif_ceb']:.3f})")
+              f"({row['strain_peak_deformable']:.4g} over the deformable length "
+              f"{row['deformable_length']:.4g} mm; {row['t_peak']:.3g} us), plateau strain "
+              f"rate {row['plateau_rate']:.4g} 1/s ({row['edot_min']:.4g} to "
+              f"{row['edot_max']:.4g}, spread {row['rate_spread']:.3g} %), DIF "
+              f"{row['dif']:.3f} (CEB {row['dif_ceb']:.3f}); faces {row['faces']}, "
+              f"equilibrium at the peak {row['equilibrium_peak']:.3g} %"
+              + (" OUT OF EQUILIBRIUM at the peak (over 5 %)"
+                 if row["equilibrium_flag"] == "yes" else ""))
     out = args.prefix
     comment = (f"fc = {fc / 1e6:.4g} MPa ({fc_source}); plateau strain rate: the mean of "
-               f"Eq. 7 from sigma = {shpb_lab.PLATEAU_FROM:g} x peak to the peak; damage: "
+               f"Eq. 7 from sigma = {shpb_lab.PLATEAU_FROM:g} x peak to the peak, its min and "
+               "max over that branch and the spread (max - min) / mean; equilibrium: "
+               "2 (F_in - F_out) / (F_in + F_out), out of equilibrium above 5 %; deformable "
+               "length: the specimen's with wall faces, between the layers' innermost element "
+               "centres with layer faces; damage: "
                f"outer ring r > {shpb_lab.OUTER:g} R, core r < {shpb_lab.CORE:g} R, damaged "
                "fraction: elements with a broken link. Written by cdem shpb from "
                + ", ".join(f"{r.name}.info" for r in runs) + ".")
@@ -139,10 +150,12 @@ def write_curves(r):
     c = r.curves
     path = r.folder / f"{r.name}.curves.csv"
     with open(path, "w") as fh:
-        fh.write("t (s),sigma (MPa),edot (1/s),strain,R\n")
+        fh.write("t (s),sigma (MPa),edot (1/s),strain,R,equilibrium,"
+                 "strain over the deformable length\n")
         for k in range(len(c["t"])):
             fh.write(f"{c['t'][k]!r},{1e-6 * c['sigma'][k]!r},{c['edot'][k]!r},"
-                     f"{c['strain'][k]!r},{c['R'][k]!r}\n")
+                     f"{c['strain'][k]!r},{c['R'][k]!r},{c['equilibrium'][k]!r},"
+                     f"{c['strain_deformable'][k]!r}\n")
 
 
 def label(r):
