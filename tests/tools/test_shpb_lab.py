@@ -377,3 +377,63 @@ def test_a_run_in_equilibrium_is_not_flagged(run_dir):
         100 * 2 * e, rel=1e-3)
     assert row["out of equilibrium at peak (over 5 %)"] == "no"
     assert "out of equilibrium" not in proc.stdout
+
+
+def test_stress_strain_figure_marks_equilibrium_fc_reference_and_experiment(run_dir, tmp_path):
+    """Delta = 2 e with e = 0.1 before t_p / 2 and 0 after: the curve is dotted up to t_p / 2
+    (one shared point) and solid after; horizontal lines at fc and the reference; the
+    experiment's curve drawn and inside the axes."""
+    from concretedem.commands import shpb as command
+    folder, known = run_dir
+    series = folder / "ms9x_inertia.txt"
+    header = series.read_text().splitlines()[:2]
+    data = np.loadtxt(series)
+    names = header[1].split()[1:]
+    i_t, i_in, i_out = names.index("v_t"), names.index("v_F_in"), names.index("v_F_out")
+    tau = data[:, 1 + i_t] - FOOT
+    e = np.where(tau < T_P / 2, 0.1, 0.0)
+    data[:, 1 + i_out] = data[:, 1 + i_in] * (1 - e) / (1 + e)
+    with open(series, "w") as fh:
+        fh.write("\n".join(header) + "\n")
+        np.savetxt(fh, data, fmt="%.12g")
+    run = shpb_lab.load_run(folder / "ms9x_inertia")
+    csv = tmp_path / "exp.csv"
+    csv.write_text("strain,stress (MPa)\n0,0\n0.01,80\n0.05,150  # beyond the run\n")
+    experiment = ("lab", *shpb_lab.read_curve(csv))
+    np.testing.assert_allclose(experiment[2], [0.0, 80e6, 150e6])
+    fc, reference = 50e6, 140e6
+    fig, ax = command.stress_strain_axes([run], fc, reference, [experiment])
+    lines = {line.get_label(): line for line in ax.lines}
+    k = tau >= 0
+    t = tau[k]
+    solid = np.isfinite(lines["ms9x inertia"].get_ydata())
+    dotted = np.isfinite(lines["ms9x inertia, out of equilibrium"].get_ydata())
+    # the sigma of the loaded points is the mean of the two forces: non-zero from the foot on
+    early = t < T_P / 2
+    loaded = np.abs(run.curves["sigma"][k]) > 0.05 * run.curves["sigma"].max()
+    assert np.all(dotted[early & loaded]) and not np.any(solid[early & loaded][:-1])
+    assert np.all(solid[~early]) and dotted[~early].sum() == 0
+    assert lines[f"fc = 50 MPa"].get_ydata()[0] == pytest.approx(50.0)
+    assert lines["quasi-static reference 140 MPa"].get_ydata()[0] == pytest.approx(140.0)
+    np.testing.assert_allclose(lines["experiment: lab"].get_xdata(), [0, 0.01, 0.05])
+    lo, hi = ax.get_ylim()
+    assert lo == 0.0 and hi >= 150.0 and hi >= SIGMA_P / 1e6
+    assert ax.get_xlim()[1] >= 0.05
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+
+
+def test_reference_gives_the_dif_against_it_and_bad_curves_are_named(run_dir, tmp_path):
+    folder, _ = run_dir
+    csv = tmp_path / "exp.csv"
+    csv.write_text("0 0\n0.01 80\n")
+    proc = cdem("shpb", "ms9x_inertia", "--prefix", "lab", "--reference", "100e6",
+                "--experiment", f"{csv}=test", cwd=folder)
+    assert proc.returncode == 0, proc.stderr
+    (row,) = shpb_lab.read_table_csv(folder / "lab_results.csv")
+    assert float(row["DIF against the reference"]) == pytest.approx(SIGMA_P / 100e6, abs=2e-3)
+    assert float(row["quasi-static reference (MPa)"]) == 100.0
+    bad = tmp_path / "bad.csv"
+    bad.write_text("0 0\n0.01 x\n")
+    proc = cdem("shpb", "ms9x_inertia", "--experiment", str(bad), cwd=folder)
+    assert proc.returncode == 2 and f"{bad}:2" in proc.stderr

@@ -211,6 +211,40 @@ def faces_label(info):
     return f"layer {lateral}"
 
 
+def out_of_equilibrium(curves, limit=None):
+    """Boolean array: where |Delta| > limit (shpb.EQUILIBRIUM_LIMIT) or Delta is not defined
+    (the face forces too small to say)."""
+    limit = shpb.EQUILIBRIUM_LIMIT if limit is None else limit
+    d = np.asarray(curves["equilibrium"], dtype=float)
+    with np.errstate(invalid="ignore"):
+        return ~(np.abs(d) <= limit)
+
+
+def read_curve(path):
+    """An experimental stress-strain curve: rows 'strain stress' (stress in MPa), separated
+    by commas or blanks; '#' starts a comment, a first line that is not numbers is a header.
+    Returns (strain, stress in Pa); errors name file:line."""
+    strain, stress = [], []
+    for lineno, line in enumerate(Path(path).read_text().splitlines(), 1):
+        words = line.split("#", 1)[0].replace(",", " ").split()
+        if not words:
+            continue
+        try:
+            values = [float(w) for w in words]
+        except ValueError:
+            if not strain and lineno == 1:
+                continue    # a header line
+            raise InputError(f"{path}:{lineno}: '{line.strip()}' is not 'strain stress'")
+        if len(values) < 2 or not all(np.isfinite(values[:2])):
+            raise InputError(f"{path}:{lineno}: two finite numbers expected (strain, stress "
+                             "in MPa)")
+        strain.append(values[0])
+        stress.append(values[1] * 1e6)
+    if len(strain) < 2:
+        raise InputError(f"{path}: fewer than two rows of strain, stress (MPa)")
+    return np.array(strain), np.array(stress)
+
+
 def static_strength(potential, which="measured"):
     """(fc in Pa, where from) of a parameter file's header: the fc measured on the assembly
     (which = 'measured', falling back to the target) or the target fc ('target')."""
@@ -326,6 +360,8 @@ TABLE = (
     ("equilibrium_flag", "out of equilibrium at peak (over 5 %)", "{}"),
     ("fc", "fc (MPa)", "{:.4g}"),
     ("dif", "DIF", "{:.3f}"),
+    ("reference", "quasi-static reference (MPa)", "{:.4g}"),
+    ("dif_reference", "DIF against the reference", "{:.3f}"),
     ("dif_ceb", "CEB DIF at the plateau rate", "{:.3f}"),
     ("broken_peak", "broken links at peak (%)", "{:.3g}"),
     ("s50_sigma", "sigma of the 50 MPa dump (MPa)", "{:.4g}"),
@@ -341,8 +377,10 @@ TABLE = (
 )
 
 
-def results_row(run, fc):
-    """The table row of a run (keys of TABLE; None where a value is not available)."""
+def results_row(run, fc, reference=None):
+    """The table row of a run (keys of TABLE; None where a value is not available);
+    reference: the strength of a quasi-static test of the same specimen with the same faces
+    (Pa), if known."""
     c = run.curves
     p = peak(c)
     rate, _, _ = plateau_rate(c)
@@ -362,6 +400,8 @@ def results_row(run, fc):
                equilibrium_flag=("" if not np.isfinite(delta) else
                                  "yes" if abs(delta) > shpb.EQUILIBRIUM_LIMIT else "no"),
                fc=fc * 1e-6,
+               reference=None if reference is None else reference * 1e-6,
+               dif_reference=None if reference is None else p["sigma"] / reference,
                dif=p["sigma"] / fc, dif_ceb=float(ceb_compression_dif(rate, fc)),
                broken_peak=100 * p["broken"] / c["created"][p["index"]])
     radius = 0.5 * float(run.info["diameter"])

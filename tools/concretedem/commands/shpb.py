@@ -46,6 +46,14 @@ def register(subparsers):
                                             "the header of the runs' parameter file)")
     p.add_argument("--fc-source", choices=["measured", "target"], default="measured",
                    help="which fc of the parameter file's header")
+    p.add_argument("--reference", type=float, metavar="PA",
+                   help="the strength of a quasi-static test of the same specimen with the "
+                        "same faces (Pa): a line in the stress-strain figure and the DIF "
+                        "against it in the table (default: none)")
+    p.add_argument("--experiment", nargs="+", metavar="FILE[=LABEL]", default=[],
+                   help="experimental stress-strain curves to draw beside the runs: rows "
+                        "'strain stress' (MPa), comma- or blank-separated, '#' comments "
+                        "(default: none)")
     p.add_argument("--signals", nargs="+", metavar="RUN=FILE",
                    help="compare the face forces and velocities of FILE (cdem signals on the "
                         "gauge record of RUN, PREFIX.signals.txt) with those the run's fixes "
@@ -74,7 +82,11 @@ def run(args):
     if len(set(names)) != len(names):
         raise InputError(f"a run is given twice: {' '.join(names)}")
     fc, fc_source = static_strength(args, runs)
-    rows = [shpb_lab.results_row(r, fc) for r in runs]
+    rows = [shpb_lab.results_row(r, fc, args.reference) for r in runs]
+    experiments = []
+    for item in args.experiment:
+        file, _, name = item.partition("=")
+        experiments.append((name or Path(file).stem, *shpb_lab.read_curve(file)))
     for r, row in zip(runs, rows):
         write_curves(r)
         print(f"{r.name}: peak {row['peak']:.5g} MPa at strain {row['strain_peak']:.4g} "
@@ -99,7 +111,8 @@ def run(args):
     shpb_lab.write_table_csv(f"{out}_results.csv", rows)
     shpb_lab.write_table_markdown(f"{out}_results.md", rows, [comment])
     written = [f"{out}_results.csv", f"{out}_results.md",
-               stress_strain_figure(runs, f"{out}_stress_strain.png"),
+               stress_strain_figure(runs, f"{out}_stress_strain.png", fc, args.reference,
+                                    experiments),
                history_figure(runs, f"{out}_history.png"),
                dif_figure(runs, rows, fc, fc_source, f"{out}_dif.png"),
                links_figure(runs, f"{out}_links.png")]
@@ -167,20 +180,55 @@ def loading(r):
     return r.curves["t"] >= 0
 
 
-def stress_strain_figure(runs, path):
+EQUILIBRIUM_NOTE = "dotted: out of equilibrium, |2 (F_in - F_out)/(F_in + F_out)| > 5 %"
+
+
+def stress_strain_axes(runs, fc=None, reference=None, experiments=()):
+    """The stress-strain figure: (fig, ax). Each run solid where the specimen is in
+    equilibrium and dotted (label '... out of equilibrium') where it is not; its peak marked;
+    horizontal lines at fc and at the quasi-static reference if given; experimental curves
+    (label, strain, stress in Pa) in black."""
     plt = figures.pyplot()
     fig, ax = plt.subplots(figsize=(6, 4.2))
+    top = 0.0
     for r in runs:
         c, k = r.curves, loading(r)
-        ax.plot(c["strain"][k], 1e-6 * c["sigma"][k], "-", lw=1.2, label=label(r))
+        x, y = c["strain"][k], 1e-6 * c["sigma"][k]
+        off = shpb_lab.out_of_equilibrium(c)[k]
+        # each part ends on the first point of the other, so the curve stays continuous
+        solid = ~off | np.concatenate([off[1:] & ~off[:-1], [False]])
+        dotted = off | np.concatenate([[False], off[:-1] & ~off[1:]])
+        line, = ax.plot(x, np.where(solid, y, np.nan), "-", lw=1.2, label=label(r))
+        if off.any():
+            ax.plot(x, np.where(dotted, y, np.nan), ":", lw=1.2, color=line.get_color(),
+                    label=f"{label(r)}, out of equilibrium")
         p = shpb_lab.peak(c)
-        ax.plot(p["strain"], 1e-6 * p["sigma"], "o", ms=3, color=ax.lines[-1].get_color())
+        ax.plot(p["strain"], 1e-6 * p["sigma"], "o", ms=3, color=line.get_color())
+        top = max(top, float(np.nanmax(y)))
+    for name, strain, stress in experiments:
+        ax.plot(strain, 1e-6 * stress, "k-", lw=1.0, alpha=0.8, label=f"experiment: {name}")
+        top = max(top, 1e-6 * float(np.max(stress)))
+    if fc is not None:
+        ax.axhline(1e-6 * fc, color="0.35", ls="--", lw=0.9, label=f"fc = {fc / 1e6:.4g} MPa")
+        top = max(top, 1e-6 * fc)
+    if reference is not None:
+        ax.axhline(1e-6 * reference, color="tab:red", ls="-.", lw=0.9,
+                   label=f"quasi-static reference {reference / 1e6:.4g} MPa")
+        top = max(top, 1e-6 * reference)
+    ax.set_ylim(0.0, 1.08 * top if top > 0 else 1.0)
+    ax.set_xlim(left=0.0)
     ax.set_xlabel("axial strain, Eq. 7 integrated (-)")
     ax.set_ylabel("axial stress, Eq. 8 (MPa)")
-    ax.set_title(f"SHPB stress-strain: {figures.run_name([r.name for r in runs])}", fontsize=9)
-    ax.legend(fontsize=8)
+    ax.set_title(f"SHPB stress-strain: {figures.run_name([r.name for r in runs])}\n"
+                 f"({EQUILIBRIUM_NOTE})", fontsize=8)
+    ax.legend(fontsize=7)
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
+    return fig, ax
+
+
+def stress_strain_figure(runs, path, fc=None, reference=None, experiments=()):
+    fig, _ = stress_strain_axes(runs, fc, reference, experiments)
     return figures.save(fig, path)
 
 
