@@ -403,7 +403,7 @@ def test_stress_strain_figure_marks_equilibrium_fc_reference_and_experiment(run_
     np.testing.assert_allclose(experiment[2], [0.0, 80e6, 150e6])
     fc, reference = 50e6, 140e6
     fig, ax = command.stress_strain_axes([run], fc, reference, [experiment])
-    lines = {line.get_label(): line for line in ax.lines}
+    lines = {line.get_gid() or line.get_label(): line for line in ax.lines}
     k = tau >= 0
     t = tau[k]
     solid = np.isfinite(lines["ms9x inertia"].get_ydata())

@@ -172,7 +172,8 @@ def write_curves(r):
 
 
 def label(r):
-    return f"{r.info['test']} {r.info['model']}" + (" (tables)" if r.tables else "")
+    faces = f", {shpb_lab.faces_label(r.info)}" if "face" in r.info else ""
+    return f"{r.info['test']} {r.info['model']}{faces}" + (" (tables)" if r.tables else "")
 
 
 def loading(r):
@@ -185,7 +186,8 @@ EQUILIBRIUM_NOTE = "dotted: out of equilibrium, |2 (F_in - F_out)/(F_in + F_out)
 
 def stress_strain_axes(runs, fc=None, reference=None, experiments=()):
     """The stress-strain figure: (fig, ax). Each run solid where the specimen is in
-    equilibrium and dotted (label '... out of equilibrium') where it is not; its peak marked;
+    equilibrium and dotted (gid 'LABEL, out of equilibrium', no legend entry of its own: the
+    title says it) where it is not; its peak marked;
     horizontal lines at fc and at the quasi-static reference if given; experimental curves
     (label, strain, stress in Pa) in black."""
     plt = figures.pyplot()
@@ -200,8 +202,9 @@ def stress_strain_axes(runs, fc=None, reference=None, experiments=()):
         dotted = off | np.concatenate([[False], off[:-1] & ~off[1:]])
         line, = ax.plot(x, np.where(solid, y, np.nan), "-", lw=1.2, label=label(r))
         if off.any():
-            ax.plot(x, np.where(dotted, y, np.nan), ":", lw=1.2, color=line.get_color(),
-                    label=f"{label(r)}, out of equilibrium")
+            part, = ax.plot(x, np.where(dotted, y, np.nan), ":", lw=1.2,
+                            color=line.get_color(), label="_nolegend_")
+            part.set_gid(f"{label(r)}, out of equilibrium")
         p = shpb_lab.peak(c)
         ax.plot(p["strain"], 1e-6 * p["sigma"], "o", ms=3, color=line.get_color())
         top = max(top, float(np.nanmax(y)))
