@@ -16,8 +16,9 @@
    have D_ref = 2R, S = pi R^2 and Kn = E S (alpha + r) / (D_ref (beta + chi r)), Ks = r Kn
    (Eq. 3, 4): two springs of 2 Kn in series, one on each side of the contact point. An element
    on a rigid face is one of the two halves: k_n = 2 Kn = E pi R (alpha + r) / (beta + chi r),
-   k_t = r k_n. It is the stiffness the element has against its own mirror image in the face,
-   so a face neither stiffens nor softens the specimen's surface layer relative to its inside.
+   k_t = r k_n. Normally it is the stiffness the element has against its own mirror image in
+   the face, so a face neither stiffens nor softens the specimen's surface layer relative to
+   its inside.
 ------------------------------------------------------------------------- */
 
 #ifndef CONCRETE_DEM_WALL_CONTACT_H
