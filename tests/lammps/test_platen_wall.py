@@ -388,3 +388,58 @@ def test_chain_between_bars_through_wall_faces_reflects_as_1d_theory(tmp_path):
     F_out = run["v_F_out"]
     assert np.abs(F_out[t < 0.8 * transit]).max() < 1e-3 * F_out[-1]
     assert F_out[-1] > 0.0 and run["v_eps_t"][-1] > 0.0
+
+
+# ---------------------------------------------------------------------------------------------
+# a packed specimen squeezed between two wall faces with friction: 1 and 2 ranks agree
+
+SPECIMEN = """
+units si
+atom_style sphere
+atom_modify map array
+boundary f f m
+comm_modify vel yes
+processors ${grid}
+region box block -0.008 0.008 -0.008 0.008 -0.001 0.013 units box
+create_box 1 box
+region specimen cylinder z 0.0 0.0 0.006 0.0 0.012 units box
+create_packing 1 specimen dmin 0.9e-3 dmax 2.0e-3 distribution volume fraction 0.55 &
+    seed 4711 specimen_density 2500
+pair_style concrete gamma 1.5
+pair_coeff * * ${material}
+neighbor 0.2e-3 bin
+timestep 2e-8
+fix integrate all nve
+variable vbot equal 2.0
+variable vtop equal -2.0
+fix bot all platen axis z velocity v_vbot face wall material ${material} friction ${mu} side lower
+fix top all platen axis z velocity v_vtop face wall material ${material} friction ${mu} side upper
+compute links all pair concrete
+variable fx equal fcm(all,x)
+thermo_style custom step f_bot[1] f_top[1] f_bot[3] c_links[3]
+thermo_modify format float %.17g
+thermo 20
+run 600
+"""
+
+
+def test_squeezed_specimen_with_friction_on_two_ranks_gives_the_one_rank_forces(tmp_path):
+    runs = []
+    for name, nprocs, grid, mu in (("one", 1, "* * *", 0.3), ("two", 2, "1 1 2", 0.3),
+                                   ("frictionless", 1, "* * *", 0.0)):
+        folder = tmp_path / name
+        run_deck(SPECIMEN, folder, nprocs=nprocs,
+                 variables=dict(grid=grid, material=material(folder), mu=mu))
+        runs.append(read_thermo(folder / "log.lammps")[-1])
+    one, two, frictionless = runs
+    # the friction acts in these runs: without it the faces carry other forces
+    assert np.abs(frictionless["f_bot[1]"] - one["f_bot[1]"]).max() > \
+        1e-4 * np.abs(one["f_bot[1]"]).max()
+    for column in ("f_bot[1]", "f_top[1]"):
+        scale = np.abs(one[column]).max()
+        assert scale > 0.0
+        np.testing.assert_allclose(two[column], one[column], rtol=0, atol=1e-7 * scale,
+                                   err_msg=column)
+    # the faces push: the lower face is pushed down, the upper one up
+    assert np.all(one["f_bot[1]"] <= 0.0) and np.all(one["f_top[1]"] >= 0.0)
+    np.testing.assert_allclose(one["f_bot[3]"], 2.0 * 2e-8 * one["Step"], rtol=1e-12)
