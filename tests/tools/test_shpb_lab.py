@@ -437,3 +437,21 @@ def test_reference_gives_the_dif_against_it_and_bad_curves_are_named(run_dir, tm
     bad.write_text("0 0\n0.01 x\n")
     proc = cdem("shpb", "ms9x_inertia", "--experiment", str(bad), cwd=folder)
     assert proc.returncode == 2 and f"{bad}:2" in proc.stderr
+
+
+def test_loading_window_ends_after_the_pulse_and_its_rise():
+    """2 LP / c_b plus the rise (default a tenth of 2 LP / c_b), cut where the record stops
+    covering the faces."""
+    c_b = math.sqrt(200e9 / 7800)
+    pulse = 2 * 0.3 / c_b
+    info = {"bar_E": 200e9, "bar_rho": 7800, "striker_length": 0.3, "gauge": 0.0}
+    curves = {"t": np.array([0.0, 1e-3])}
+    run = shpb_lab.Run("r", dict(info), {}, Path("."), curves)
+    assert shpb_lab.loading_window(run) == pytest.approx((0.0, 1.1 * pulse), rel=1e-12)
+    run.info["rise"] = 40e-6
+    assert shpb_lab.loading_window(run)[1] == pytest.approx(pulse + 40e-6, rel=1e-12)
+    run.info["rise"] = -1
+    assert shpb_lab.loading_window(run)[1] == pytest.approx(1.1 * pulse, rel=1e-12)
+    run.info.update(rise=40e-6, gauge=0.5)
+    run.curves = {"t": np.array([0.0, 150e-6])}
+    assert shpb_lab.loading_window(run)[1] == pytest.approx(150e-6 - 0.5 / c_b, rel=1e-12)

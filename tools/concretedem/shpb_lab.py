@@ -308,13 +308,17 @@ FACE_KEYS = ("F_in", "F_out", "V_in", "V_out")
 
 def loading_window(run):
     """(t0, t1), times from the foot: the loading of a bar run, from the foot of the incident
-    pulse to its end (2 LP / c_b plus the default rise, 0.1 of it), cut at the last time a
-    gauge record of the run covers at the faces (its end less gauge / c_b)."""
+    pulse to its end (2 LP / c_b plus the rise: the .info's rise, or the default 0.1 x 2 LP /
+    c_b where it is absent or -1), cut at the last time a gauge record of the run covers at the
+    faces (its end less gauge / c_b)."""
     info = run.info
     c_b = math.sqrt(float(info["bar_E"]) / float(info["bar_rho"]))
     pulse = 2 * float(info["striker_length"]) / c_b
+    rise = float(info.get("rise", -1))
+    if rise < 0:
+        rise = 0.1 * pulse
     end = run.curves["t"][-1] - float(info.get("gauge", 0.0)) / c_b
-    return 0.0, min(1.1 * pulse, end)
+    return 0.0, min(pulse + rise, end)
 
 
 def compare_faces(run, signals, window=None):
