@@ -5,7 +5,8 @@ file) and writes, with PREFIX = --prefix:
 
     PREFIX_stress_strain.png   sigma against strain of every run (Eq. 8 against Eq. 7
                                integrated; the paper's Fig. 7)
-    PREFIX_history.png         sigma(t), edot(t) and R(t) = F_out/F_in
+    PREFIX_history.png         sigma(t), edot(t), R(t) = F_out/F_in and the equilibrium
+                               2 (F_in - F_out)/(F_in + F_out) with the 5 % band
     PREFIX_dif.png             DIF = peak / fc against the plateau strain rate, with the
                                CEB-FIP 1990 compression curve
     PREFIX_links.png           broken links against time
@@ -28,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import figures, shpb_lab
+from .. import figures, shpb, shpb_lab
 from ..cli import add_command
 from ..damage import on_cut
 from ..errors import InputError
@@ -173,6 +174,9 @@ def write_curves(r):
 
 def label(r):
     faces = f", {shpb_lab.faces_label(r.info)}" if "face" in r.info else ""
+    rise = float(r.info.get("rise", -1))
+    if rise >= 0:
+        faces += f", rise {1e6 * rise:.3g} µs"
     return f"{r.info['test']} {r.info['model']}{faces}" + (" (tables)" if r.tables else "")
 
 
@@ -237,18 +241,23 @@ def stress_strain_figure(runs, path, fc=None, reference=None, experiments=()):
 
 def history_figure(runs, path):
     plt = figures.pyplot()
-    fig, axes = plt.subplots(3, 1, figsize=(6, 7.5), sharex=True)
+    fig, axes = plt.subplots(4, 1, figsize=(6, 9.5), sharex=True)
     for r in runs:
         c, k = r.curves, loading(r)
         t = 1e6 * c["t"][k]
         axes[0].plot(t, 1e-6 * c["sigma"][k], lw=1.1, label=label(r))
         axes[1].plot(t, c["edot"][k], lw=1.1)
         axes[2].plot(t, c["R"][k], lw=1.1)
+        axes[3].plot(t, 100 * c["equilibrium"][k], lw=1.1)
     axes[0].set_ylabel("stress, Eq. 8 (MPa)")
     axes[1].set_ylabel("strain rate, Eq. 7 (1/s)")
     axes[2].set_ylabel("R = F_out / F_in (-)")
     axes[2].set_ylim(0, 2)
-    axes[2].set_xlabel("time from the pulse's foot at the input face (µs)")
+    limit = 100 * shpb.EQUILIBRIUM_LIMIT
+    axes[3].axhspan(-limit, limit, color="0.85", lw=0)
+    axes[3].set_ylabel("2 (F_in - F_out) / (F_in + F_out) (%)")
+    axes[3].set_ylim(-50, 50)
+    axes[3].set_xlabel("time from the pulse's foot at the input face (µs)")
     axes[0].legend(fontsize=8)
     axes[0].set_title(f"SHPB histories: {figures.run_name([r.name for r in runs])}", fontsize=9)
     for ax in axes:
