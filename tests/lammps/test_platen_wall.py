@@ -443,3 +443,23 @@ def test_squeezed_specimen_with_friction_on_two_ranks_gives_the_one_rank_forces(
     # the faces push: the lower face is pushed down, the upper one up
     assert np.all(one["f_bot[1]"] <= 0.0) and np.all(one["f_top[1]"] >= 0.0)
     np.testing.assert_allclose(one["f_bot[3]"], 2.0 * 2e-8 * one["Step"], rtol=1e-12)
+
+
+def test_minimize_pushes_an_overlapping_element_off_the_face(tmp_path):
+    """During minimize the face stands still and pushes with k_n overlap: a force-only
+    minimizer (fire; the face has no energy for the line searches of cg) moves the element
+    until the force is below its tolerance, the face does not move."""
+    overlap = 1e-5
+    deck = ONE.replace("run ${nsteps}", "min_style fire\nminimize 0 1e-3 10000 100000")
+    variables = dict(R=R, rho=RHO, dt=DT, z0=R - overlap, vface=0.0, driver="velocity v_vp",
+                     material=material(tmp_path), extra="plane 0 side lower", move="",
+                     nsteps=0)
+    run_deck(deck, tmp_path, variables=variables)
+    run = read_thermo(tmp_path / "log.lammps")[-1]
+    kn, _ = face_stiffness()
+    assert run["v_fz"][0] == pytest.approx(kn * overlap, rel=1e-12)
+    assert abs(run["v_fz"][-1]) <= 1e-3
+    # no overlap left beyond the force tolerance (the element may stop off the face: no force
+    # there either)
+    assert run["v_z"][-1] >= R - 1e-3 / kn
+    assert run["f_p[3]"][-1] == 0.0
