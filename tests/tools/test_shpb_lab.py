@@ -297,3 +297,161 @@ def test_cdem_shpb_refuses_a_file_that_is_not_an_info_file(run_dir):
     (folder / "bad.info").write_text("test ms2b\nmodel inertia\n")
     proc = cdem("shpb", "bad.info", cwd=folder)
     assert proc.returncode == 2 and "not an in.shpb .info file" in proc.stderr
+
+
+def rewrite_info(folder, **changes):
+    path = folder / "ms9x_inertia.info"
+    lines = [line for line in path.read_text().splitlines()
+             if line.split()[0] not in changes]
+    lines += [f"{k} {v}" for k, v in changes.items()]
+    path.write_text("\n".join(lines) + "\n")
+
+
+def test_equilibrium_rate_spread_and_deformable_length(run_dir):
+    """F_in = A sigma (1 + d), F_out = A sigma (1 - d): Delta = 2 (F_in - F_out) / (F_in +
+    F_out) = 2 d = 10 %, over the 5 % limit; edot = a + b t from t_p / 3 (half the peak) to t_p:
+    min a + b t_p / 3, max a + b t_p, spread their difference over the mean; Eq. 7 over a
+    deformable length l_d scales the rates and strains by l_s / l_d."""
+    folder, _ = run_dir
+    l_d = 0.0304
+    rewrite_info(folder, deformable_length=l_d, face="layer", lateral="held", friction=-1)
+    run = shpb_lab.load_run(folder / "ms9x_inertia")
+    c = run.curves
+    loaded = 0.5 * np.abs(c["F_in"] + c["F_out"]) > 0.5 * np.abs(c["F_in"] + c["F_out"]).max()
+    np.testing.assert_allclose(c["equilibrium"][loaded], 2 * D, rtol=1e-9)
+    s = shpb_lab.rate_spread(c)
+    lo, hi = A_RATE + B_RATE * T_P / 3, A_RATE + B_RATE * T_P
+    mean = A_RATE + B_RATE * (T_P / 3 + T_P) / 2
+    assert s["min"] == pytest.approx(lo, abs=B_RATE * 1.01 * DT)
+    assert s["max"] == pytest.approx(hi, abs=B_RATE * 1.01 * DT)
+    assert s["spread"] == pytest.approx((hi - lo) / mean, rel=5e-3)
+    np.testing.assert_allclose(c["strain_deformable"], c["strain"] * L_S / l_d, rtol=1e-12)
+    proc = cdem("shpb", "ms9x_inertia", "--prefix", "lab", cwd=folder)
+    assert proc.returncode == 0, proc.stderr
+    (row,) = shpb_lab.read_table_csv(folder / "lab_results.csv")
+    assert row["faces"] == "layer held"
+    assert float(row["equilibrium 2(F_in-F_out)/(F_in+F_out) at peak (%)"]) == pytest.approx(
+        100 * 2 * D, rel=1e-3)
+    assert row["out of equilibrium at peak (over 5 %)"] == "yes"
+    assert float(row["strain-rate spread (%)"]) == pytest.approx(100 * (hi - lo) / mean,
+                                                                 rel=5e-3)
+    assert float(row["deformable length (mm)"]) == pytest.approx(1e3 * l_d)
+    strain_peak = A_RATE * T_P + 0.5 * B_RATE * T_P ** 2
+    assert float(row["strain at peak"]) == pytest.approx(strain_peak, rel=1e-3)
+    assert float(row["strain at peak over the deformable length"]) == pytest.approx(
+        strain_peak * L_S / l_d, rel=1e-3)
+    assert float(row["plateau strain rate over the deformable length (1/s)"]) == \
+        pytest.approx(mean * L_S / l_d, rel=2e-3)
+    assert "OUT OF EQUILIBRIUM at the peak" in proc.stdout
+
+
+def test_faces_label_says_how_the_faces_met_the_specimen():
+    assert shpb_lab.faces_label({}) == "layer held"
+    assert shpb_lab.faces_label({"face": "layer", "lateral": "free", "friction": -1}) == \
+        "layer free"
+    assert shpb_lab.faces_label({"face": "wall", "lateral": "held", "friction": 0.1}) == \
+        "wall mu 0.1"
+    assert shpb_lab.faces_label({"face": "wall", "lateral": "held", "friction": -1}) == \
+        "wall mu inf"
+    assert shpb_lab.faces_label({"face": "wall", "lateral": "free", "friction": -1}) == \
+        "wall mu 0"
+
+
+def test_a_run_in_equilibrium_is_not_flagged(run_dir):
+    """F_out = F_in (1 - e)/(1 + e) gives Delta = 2 e: 4 % for e = 0.02, within the limit."""
+    folder, _ = run_dir
+    series = folder / "ms9x_inertia.txt"
+    header = series.read_text().splitlines()[:2]
+    data = np.loadtxt(series)
+    names = header[1].split()[1:]
+    i_in, i_out = names.index("v_F_in"), names.index("v_F_out")
+    e = 0.02
+    data[:, i_out] = data[:, i_in] * (1 - e) / (1 + e)
+    with open(series, "w") as fh:
+        fh.write("\n".join(header) + "\n")
+        np.savetxt(fh, data, fmt="%.12g")
+    proc = cdem("shpb", "ms9x_inertia", "--prefix", "lab", cwd=folder)
+    assert proc.returncode == 0, proc.stderr
+    (row,) = shpb_lab.read_table_csv(folder / "lab_results.csv")
+    assert float(row["equilibrium 2(F_in-F_out)/(F_in+F_out) at peak (%)"]) == pytest.approx(
+        100 * 2 * e, rel=1e-3)
+    assert row["out of equilibrium at peak (over 5 %)"] == "no"
+    assert "out of equilibrium" not in proc.stdout
+
+
+def test_stress_strain_figure_marks_equilibrium_fc_reference_and_experiment(run_dir, tmp_path):
+    """Delta = 2 e with e = 0.1 before t_p / 2 and 0 after: the curve is dotted up to t_p / 2
+    (one shared point) and solid after; horizontal lines at fc and the reference; the
+    experiment's curve drawn and inside the axes."""
+    from concretedem.commands import shpb as command
+    folder, known = run_dir
+    series = folder / "ms9x_inertia.txt"
+    header = series.read_text().splitlines()[:2]
+    data = np.loadtxt(series)
+    names = header[1].split()[1:]
+    i_t, i_in, i_out = names.index("v_t"), names.index("v_F_in"), names.index("v_F_out")
+    tau = data[:, 1 + i_t] - FOOT
+    e = np.where(tau < T_P / 2, 0.1, 0.0)
+    data[:, 1 + i_out] = data[:, 1 + i_in] * (1 - e) / (1 + e)
+    with open(series, "w") as fh:
+        fh.write("\n".join(header) + "\n")
+        np.savetxt(fh, data, fmt="%.12g")
+    run = shpb_lab.load_run(folder / "ms9x_inertia")
+    csv = tmp_path / "exp.csv"
+    csv.write_text("strain,stress (MPa)\n0,0\n0.01,80\n0.05,150  # beyond the run\n")
+    experiment = ("lab", *shpb_lab.read_curve(csv))
+    np.testing.assert_allclose(experiment[2], [0.0, 80e6, 150e6])
+    fc, reference = 50e6, 140e6
+    fig, ax = command.stress_strain_axes([run], fc, reference, [experiment])
+    lines = {line.get_gid() or line.get_label(): line for line in ax.lines}
+    k = tau >= 0
+    t = tau[k]
+    solid = np.isfinite(lines["ms9x inertia"].get_ydata())
+    dotted = np.isfinite(lines["ms9x inertia, out of equilibrium"].get_ydata())
+    # the sigma of the loaded points is the mean of the two forces: non-zero from the foot on
+    early = t < T_P / 2
+    loaded = np.abs(run.curves["sigma"][k]) > 0.05 * run.curves["sigma"].max()
+    assert np.all(dotted[early & loaded]) and not np.any(solid[early & loaded][:-1])
+    assert np.all(solid[~early]) and dotted[~early].sum() == 0
+    assert lines[f"fc = 50 MPa"].get_ydata()[0] == pytest.approx(50.0)
+    assert lines["quasi-static reference 140 MPa"].get_ydata()[0] == pytest.approx(140.0)
+    np.testing.assert_allclose(lines["experiment: lab"].get_xdata(), [0, 0.01, 0.05])
+    lo, hi = ax.get_ylim()
+    assert lo == 0.0 and hi >= 150.0 and hi >= SIGMA_P / 1e6
+    assert ax.get_xlim()[1] >= 0.05
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+
+
+def test_reference_gives_the_dif_against_it_and_bad_curves_are_named(run_dir, tmp_path):
+    folder, _ = run_dir
+    csv = tmp_path / "exp.csv"
+    csv.write_text("0 0\n0.01 80\n")
+    proc = cdem("shpb", "ms9x_inertia", "--prefix", "lab", "--reference", "100e6",
+                "--experiment", f"{csv}=test", cwd=folder)
+    assert proc.returncode == 0, proc.stderr
+    (row,) = shpb_lab.read_table_csv(folder / "lab_results.csv")
+    assert float(row["DIF against the reference"]) == pytest.approx(SIGMA_P / 100e6, abs=2e-3)
+    assert float(row["quasi-static reference (MPa)"]) == 100.0
+    bad = tmp_path / "bad.csv"
+    bad.write_text("0 0\n0.01 x\n")
+    proc = cdem("shpb", "ms9x_inertia", "--experiment", str(bad), cwd=folder)
+    assert proc.returncode == 2 and f"{bad}:2" in proc.stderr
+
+
+def test_loading_window_ends_after_the_pulse_and_its_rise():
+    """2 LP / c_b plus the rise (default a tenth of 2 LP / c_b), cut where the record stops
+    covering the faces."""
+    c_b = math.sqrt(200e9 / 7800)
+    pulse = 2 * 0.3 / c_b
+    info = {"bar_E": 200e9, "bar_rho": 7800, "striker_length": 0.3, "gauge": 0.0}
+    curves = {"t": np.array([0.0, 1e-3])}
+    run = shpb_lab.Run("r", dict(info), {}, Path("."), curves)
+    assert shpb_lab.loading_window(run) == pytest.approx((0.0, 1.1 * pulse), rel=1e-12)
+    run.info["rise"] = 40e-6
+    assert shpb_lab.loading_window(run)[1] == pytest.approx(pulse + 40e-6, rel=1e-12)
+    run.info["rise"] = -1
+    assert shpb_lab.loading_window(run)[1] == pytest.approx(1.1 * pulse, rel=1e-12)
+    run.info.update(rise=40e-6, gauge=0.5)
+    run.curves = {"t": np.array([0.0, 150e-6])}
+    assert shpb_lab.loading_window(run)[1] == pytest.approx(150e-6 - 0.5 / c_b, rel=1e-12)

@@ -5,14 +5,16 @@ file) and writes, with PREFIX = --prefix:
 
     PREFIX_stress_strain.png   sigma against strain of every run (Eq. 8 against Eq. 7
                                integrated; the paper's Fig. 7)
-    PREFIX_history.png         sigma(t), edot(t) and R(t) = F_out/F_in
+    PREFIX_history.png         sigma(t), edot(t), R(t) = F_out/F_in and the equilibrium
+                               2 (F_in - F_out)/(F_in + F_out) with the 5 % band
     PREFIX_dif.png             DIF = peak / fc against the plateau strain rate, with the
                                CEB-FIP 1990 compression curve
     PREFIX_links.png           broken links against time
     PREFIX_damage.png          axial cuts coloured by damage at sigma = 50 MPa and at the peak
                                (the paper's Fig. 8), for the --maps runs
     PREFIX_results.csv, .md    the results table (one row per run)
-    RUN.curves.csv             per run: t, sigma, edot, strain, R
+    RUN.curves.csv             per run: t, sigma, edot, strain, R, equilibrium, strain over
+                               the deformable length
 
 The static strength fc is the one measured on the assembly as recorded in the header of the
 run's parameter file (--fc-source target: the target fc; --fc PA: a given value). The plateau
@@ -27,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import figures, shpb_lab
+from .. import figures, shpb, shpb_lab
 from ..cli import add_command
 from ..damage import on_cut
 from ..errors import InputError
@@ -45,6 +47,14 @@ def register(subparsers):
                                             "the header of the runs' parameter file)")
     p.add_argument("--fc-source", choices=["measured", "target"], default="measured",
                    help="which fc of the parameter file's header")
+    p.add_argument("--reference", type=float, metavar="PA",
+                   help="the strength of a quasi-static test of the same specimen with the "
+                        "same faces (Pa): a line in the stress-strain figure and the DIF "
+                        "against it in the table (default: none)")
+    p.add_argument("--experiment", nargs="+", metavar="FILE[=LABEL]", default=[],
+                   help="experimental stress-strain curves to draw beside the runs: rows "
+                        "'strain stress' (MPa), comma- or blank-separated, '#' comments "
+                        "(default: none)")
     p.add_argument("--signals", nargs="+", metavar="RUN=FILE",
                    help="compare the face forces and velocities of FILE (cdem signals on the "
                         "gauge record of RUN, PREFIX.signals.txt) with those the run's fixes "
@@ -73,22 +83,37 @@ def run(args):
     if len(set(names)) != len(names):
         raise InputError(f"a run is given twice: {' '.join(names)}")
     fc, fc_source = static_strength(args, runs)
-    rows = [shpb_lab.results_row(r, fc) for r in runs]
+    rows = [shpb_lab.results_row(r, fc, args.reference) for r in runs]
+    experiments = []
+    for item in args.experiment:
+        file, _, name = item.partition("=")
+        experiments.append((name or Path(file).stem, *shpb_lab.read_curve(file)))
     for r, row in zip(runs, rows):
         write_curves(r)
         print(f"{r.name}: peak {row['peak']:.5g} MPa at strain {row['strain_peak']:.4g} "
-              f"({row['t_peak']:.3g} us), plateau strain rate {row['plateau_rate']:.4g} 1/s, "
-              f"DIF {row['dif']:.3f} (CEB {row['dif_ceb']:.3f})")
+              f"({row['strain_peak_deformable']:.4g} over the deformable length "
+              f"{row['deformable_length']:.4g} mm; {row['t_peak']:.3g} us), plateau strain "
+              f"rate {row['plateau_rate']:.4g} 1/s ({row['edot_min']:.4g} to "
+              f"{row['edot_max']:.4g}, spread {row['rate_spread']:.3g} %), DIF "
+              f"{row['dif']:.3f} (CEB {row['dif_ceb']:.3f}); faces {row['faces']}, "
+              f"equilibrium at the peak {row['equilibrium_peak']:.3g} %"
+              + (" OUT OF EQUILIBRIUM at the peak (over 5 %)"
+                 if row["equilibrium_flag"] == "yes" else ""))
     out = args.prefix
     comment = (f"fc = {fc / 1e6:.4g} MPa ({fc_source}); plateau strain rate: the mean of "
-               f"Eq. 7 from sigma = {shpb_lab.PLATEAU_FROM:g} x peak to the peak; damage: "
+               f"Eq. 7 from sigma = {shpb_lab.PLATEAU_FROM:g} x peak to the peak, its min and "
+               "max over that branch and the spread (max - min) / mean; equilibrium: "
+               "2 (F_in - F_out) / (F_in + F_out), out of equilibrium above 5 %; deformable "
+               "length: the specimen's with wall faces, between the layers' innermost element "
+               "centres with layer faces; damage: "
                f"outer ring r > {shpb_lab.OUTER:g} R, core r < {shpb_lab.CORE:g} R, damaged "
                "fraction: elements with a broken link. Written by cdem shpb from "
                + ", ".join(f"{r.name}.info" for r in runs) + ".")
     shpb_lab.write_table_csv(f"{out}_results.csv", rows)
     shpb_lab.write_table_markdown(f"{out}_results.md", rows, [comment])
     written = [f"{out}_results.csv", f"{out}_results.md",
-               stress_strain_figure(runs, f"{out}_stress_strain.png"),
+               stress_strain_figure(runs, f"{out}_stress_strain.png", fc, args.reference,
+                                    experiments),
                history_figure(runs, f"{out}_history.png"),
                dif_figure(runs, rows, fc, fc_source, f"{out}_dif.png"),
                links_figure(runs, f"{out}_links.png")]
@@ -139,14 +164,20 @@ def write_curves(r):
     c = r.curves
     path = r.folder / f"{r.name}.curves.csv"
     with open(path, "w") as fh:
-        fh.write("t (s),sigma (MPa),edot (1/s),strain,R\n")
+        fh.write("t (s),sigma (MPa),edot (1/s),strain,R,equilibrium,"
+                 "strain over the deformable length\n")
         for k in range(len(c["t"])):
             fh.write(f"{c['t'][k]!r},{1e-6 * c['sigma'][k]!r},{c['edot'][k]!r},"
-                     f"{c['strain'][k]!r},{c['R'][k]!r}\n")
+                     f"{c['strain'][k]!r},{c['R'][k]!r},{c['equilibrium'][k]!r},"
+                     f"{c['strain_deformable'][k]!r}\n")
 
 
 def label(r):
-    return f"{r.info['test']} {r.info['model']}" + (" (tables)" if r.tables else "")
+    faces = f", {shpb_lab.faces_label(r.info)}" if "face" in r.info else ""
+    rise = float(r.info.get("rise", -1))
+    if rise >= 0:
+        faces += f", rise {1e6 * rise:.3g} µs"
+    return f"{r.info['test']} {r.info['model']}{faces}" + (" (tables)" if r.tables else "")
 
 
 def loading(r):
@@ -154,37 +185,79 @@ def loading(r):
     return r.curves["t"] >= 0
 
 
-def stress_strain_figure(runs, path):
+EQUILIBRIUM_NOTE = "dotted: out of equilibrium, |2 (F_in - F_out)/(F_in + F_out)| > 5 %"
+
+
+def stress_strain_axes(runs, fc=None, reference=None, experiments=()):
+    """The stress-strain figure: (fig, ax). Each run solid where the specimen is in
+    equilibrium and dotted (gid 'LABEL, out of equilibrium', no legend entry of its own: the
+    title says it) where it is not; its peak marked;
+    horizontal lines at fc and at the quasi-static reference if given; experimental curves
+    (label, strain, stress in Pa) in black."""
     plt = figures.pyplot()
     fig, ax = plt.subplots(figsize=(6, 4.2))
+    top = 0.0
     for r in runs:
         c, k = r.curves, loading(r)
-        ax.plot(c["strain"][k], 1e-6 * c["sigma"][k], "-", lw=1.2, label=label(r))
+        x, y = c["strain"][k], 1e-6 * c["sigma"][k]
+        off = shpb_lab.out_of_equilibrium(c)[k]
+        # each part ends on the first point of the other, so the curve stays continuous
+        solid = ~off | np.concatenate([off[1:] & ~off[:-1], [False]])
+        dotted = off | np.concatenate([[False], off[:-1] & ~off[1:]])
+        line, = ax.plot(x, np.where(solid, y, np.nan), "-", lw=1.2, label=label(r))
+        if off.any():
+            part, = ax.plot(x, np.where(dotted, y, np.nan), ":", lw=1.2,
+                            color=line.get_color(), label="_nolegend_")
+            part.set_gid(f"{label(r)}, out of equilibrium")
         p = shpb_lab.peak(c)
-        ax.plot(p["strain"], 1e-6 * p["sigma"], "o", ms=3, color=ax.lines[-1].get_color())
+        ax.plot(p["strain"], 1e-6 * p["sigma"], "o", ms=3, color=line.get_color())
+        top = max(top, float(np.nanmax(y)))
+    for name, strain, stress in experiments:
+        ax.plot(strain, 1e-6 * stress, "k-", lw=1.0, alpha=0.8, label=f"experiment: {name}")
+        top = max(top, 1e-6 * float(np.max(stress)))
+    if fc is not None:
+        ax.axhline(1e-6 * fc, color="0.35", ls="--", lw=0.9, label=f"fc = {fc / 1e6:.4g} MPa")
+        top = max(top, 1e-6 * fc)
+    if reference is not None:
+        ax.axhline(1e-6 * reference, color="tab:red", ls="-.", lw=0.9,
+                   label=f"quasi-static reference {reference / 1e6:.4g} MPa")
+        top = max(top, 1e-6 * reference)
+    ax.set_ylim(0.0, 1.08 * top if top > 0 else 1.0)
+    ax.set_xlim(left=0.0)
     ax.set_xlabel("axial strain, Eq. 7 integrated (-)")
     ax.set_ylabel("axial stress, Eq. 8 (MPa)")
-    ax.set_title(f"SHPB stress-strain: {figures.run_name([r.name for r in runs])}", fontsize=9)
-    ax.legend(fontsize=8)
+    ax.set_title(f"SHPB stress-strain: {figures.run_name([r.name for r in runs])}\n"
+                 f"({EQUILIBRIUM_NOTE})", fontsize=8)
+    ax.legend(fontsize=7)
     ax.grid(True, alpha=0.3)
     fig.tight_layout()
+    return fig, ax
+
+
+def stress_strain_figure(runs, path, fc=None, reference=None, experiments=()):
+    fig, _ = stress_strain_axes(runs, fc, reference, experiments)
     return figures.save(fig, path)
 
 
 def history_figure(runs, path):
     plt = figures.pyplot()
-    fig, axes = plt.subplots(3, 1, figsize=(6, 7.5), sharex=True)
+    fig, axes = plt.subplots(4, 1, figsize=(6, 9.5), sharex=True)
     for r in runs:
         c, k = r.curves, loading(r)
         t = 1e6 * c["t"][k]
         axes[0].plot(t, 1e-6 * c["sigma"][k], lw=1.1, label=label(r))
         axes[1].plot(t, c["edot"][k], lw=1.1)
         axes[2].plot(t, c["R"][k], lw=1.1)
+        axes[3].plot(t, 100 * c["equilibrium"][k], lw=1.1)
     axes[0].set_ylabel("stress, Eq. 8 (MPa)")
     axes[1].set_ylabel("strain rate, Eq. 7 (1/s)")
     axes[2].set_ylabel("R = F_out / F_in (-)")
     axes[2].set_ylim(0, 2)
-    axes[2].set_xlabel("time from the pulse's foot at the input face (µs)")
+    limit = 100 * shpb.EQUILIBRIUM_LIMIT
+    axes[3].axhspan(-limit, limit, color="0.85", lw=0)
+    axes[3].set_ylabel("2 (F_in - F_out) / (F_in + F_out) (%)")
+    axes[3].set_ylim(-50, 50)
+    axes[3].set_xlabel("time from the pulse's foot at the input face (µs)")
     axes[0].legend(fontsize=8)
     axes[0].set_title(f"SHPB histories: {figures.run_name([r.name for r in runs])}", fontsize=9)
     for ax in axes:
