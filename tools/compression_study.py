@@ -143,15 +143,36 @@ def metrics_of(name, curves, args, base):
             "criteria": {k: [v[0], bool(v[1])] for k, v in crit.items()}}
 
 
+def peer_row(compression, tension, args, base, name="YADE CPM"):
+    """The row of a peer run by tools/yade_cpm_uniaxial.py (curve columns: time, strain,
+    stress, lateral, damaged links, links with omega > 0.99, strain of the platens, links):
+    the same criteria from the same gauges. Its "broken" are links with omega > 0.99 (CPM never
+    deletes a link), its "damaged" every link with omega > 0."""
+    c = np.loadtxt(compression, comments="#", ndmin=2)
+    t = np.loadtxt(tension, comments="#", ndmin=2)
+    links = float(c[0, 7])
+    tm = tension_metrics(t[:, 1], t[:, 2], t[:, 6], args.length, base["E_measured"])
+    cm = compression_metrics(c[:, 1], c[:, 2], c[:, 3], c[:, 5], c[:, 4] - c[:, 5], links,
+                             c[:, 6])
+    crit = criteria(cm, tm, args.target_ratio, args.fc)
+    return {"name": name, "description": "YADE 2023.02a CPM, tools/yade_cpm_uniaxial.py",
+            "T": float("nan"), "ft": tm.ft, "ft/T": float("nan"), "fc": cm.fc,
+            "fc/ft": cm.fc / tm.ft, "strain_peak": cm.strain_peak, "lateral": cm.lateral_ratio,
+            "dilatancy": cm.dilatancy_onset, "broken": cm.broken, "damaged": cm.damaged,
+            "post_peak": cm.post_peak, "end": cm.end, "tension_linearity": tm.linearity,
+            "G_F": tm.fracture_energy, "tension_end": tm.end_stress,
+            "criteria": {k: [v[0], bool(v[1])] for k, v in crit.items()}}
+
+
 def fmt(x, spec=".2f"):
     return "-" if x is None or (isinstance(x, float) and np.isnan(x)) else format(x, spec)
 
 
 def table(rows, gf_mc):
-    head = ("| variant | ft/T | fc/ft | eps at peak | lat/ax 0.5 / 0.9 / peak | volume grows at "
+    head = ("| variant | ft (MPa) | fc (MPa) | ft/T | fc/ft | eps at peak | lat/ax 0.5 / 0.9 / peak | volume grows at "
             "| broken 0.9 fc / peak | damaged 0.9 fc / peak | stress at 1.5 / 2 x eps_peak "
             "| tension peak strain / (ft/E) | G_F (J/m2) | criteria met |")
-    lines = [head, "|" + " --- |" * 12]
+    lines = [head, "|" + " --- |" * 14]
     for r in rows:
         post = r["post_peak"]
         if post[2.0] is None:
@@ -161,7 +182,7 @@ def table(rows, gf_mc):
             post_text = f"{fmt(post[1.5])} / {fmt(post[2.0])}"
         met = sum(1 for v in r["criteria"].values() if v[1])
         lines.append(
-            f"| {r['name']} | {r['ft/T']:.2f} | {r['fc/ft']:.1f} | {r['strain_peak']:.2e} | "
+            f"| {r['name']} | {r['ft'] / 1e6:.2f} | {r['fc'] / 1e6:.1f} | {fmt(r['ft/T'])} | {r['fc/ft']:.1f} | {r['strain_peak']:.2e} | "
             f"{fmt(r['lateral'][0.5])} / {fmt(r['lateral'][0.9])} / {fmt(r['lateral'][1.0])} | "
             f"{r['dilatancy']:.2f} fc | {100 * r['broken'][0.9]:.1f} / "
             f"{100 * r['broken'][1.0]:.1f} % | {100 * r['damaged'][0.9]:.1f} / "
@@ -217,6 +238,9 @@ def main(argv=None):
     p.add_argument("--timeout", type=float, default=5400)
     p.add_argument("--out", default="study")
     p.add_argument("--list", action="store_true", help="list the variants and exit")
+    p.add_argument("--peer", nargs=2, metavar=("COMPRESSION", "TENSION"),
+                   help="curve files of tools/yade_cpm_uniaxial.py on the same specimen: a row "
+                   "for YADE's CPM, measured by the same criteria")
     args = p.parse_args(argv)
     if args.list:
         for k, v in VARIANTS.items():
@@ -247,6 +271,8 @@ def main(argv=None):
                         jobs=args.jobs)
     results = dict(done)
     rows = [metrics_of(n, results[n], args, base) for n in names]
+    if args.peer:
+        rows.append(peer_row(args.peer[0], args.peer[1], args, base))
     gf_mc = model_code_fracture_energy(args.fc)
     text = table(rows, gf_mc)
     (out / "study.md").write_text(text + "\n")
