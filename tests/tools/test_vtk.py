@@ -144,3 +144,57 @@ def test_links_dump_with_other_columns_needs_the_attributes(tmp_path):
 def test_writer_refuses_arrays_of_the_wrong_length(tmp_path):
     with pytest.raises(ValueError, match="3 values for 2 points"):
         write_vtu(tmp_path / "x.vtu", np.zeros((2, 3)), {"a": np.zeros(3)})
+
+
+def _times(pvd):
+    return [float(s.get("timestep")) for s in ET.parse(pvd).getroot().findall("./Collection/DataSet")]
+
+
+def _cdem_vtk(cwd, *args):
+    import subprocess
+    import sys
+    from pathlib import Path
+    tools = Path(__file__).resolve().parents[2] / "tools"
+    return subprocess.run([sys.executable, str(tools / "cdem"), "vtk", *args], cwd=cwd,
+                          capture_output=True, text=True)
+
+
+def test_cdem_vtk_takes_the_time_step_of_the_run_from_its_info_file(tmp_path):
+    """A laboratory run: PREFIX.atoms.dump beside PREFIX.info (timestep 4.705e-08) and a log
+    that says otherwise: the .info is the run's record."""
+    (tmp_path / "ms2b_inertia.atoms.dump").write_text(TWO)
+    (tmp_path / "ms2b_inertia.info").write_text("test ms2b\ntimestep 4.705e-08\nfoot 1e-5\n")
+    (tmp_path / "log.lammps").write_text("  Time step     : 5.496e-08\n")
+    r = _cdem_vtk(tmp_path, "ms2b_inertia.atoms.dump")
+    assert r.returncode == 0, r.stderr
+    assert "4.705e-08 s from" in r.stdout and "ms2b_inertia.info" in r.stdout
+    np.testing.assert_allclose(_times(tmp_path / "ms2b_inertia.atoms.pvd"),
+                               [0.0, 100 * 4.705e-8], rtol=1e-12)
+
+
+def test_cdem_vtk_takes_the_time_step_from_the_log_beside_the_dump(tmp_path):
+    (tmp_path / "atoms.dump").write_text(TWO)
+    (tmp_path / "log.lammps").write_text(
+        "Setting up Verlet run ...\n  Unit style    : si\n  Current step  : 0\n"
+        "  Time step     : 5e-08\n")
+    r = _cdem_vtk(tmp_path, "atoms.dump")
+    assert r.returncode == 0, r.stderr
+    np.testing.assert_allclose(_times(tmp_path / "atoms.pvd"), [0.0, 100 * 5e-8], rtol=1e-12)
+    # a typed --timestep still wins (a dump whose log is elsewhere)
+    r = _cdem_vtk(tmp_path, "atoms.dump", "--timestep", "1e-7", "-o", "typed.pvd")
+    np.testing.assert_allclose(_times(tmp_path / "typed.pvd"), [0.0, 100 * 1e-7], rtol=1e-12)
+
+
+def test_cdem_vtk_without_a_record_of_the_run_writes_steps_and_says_so(tmp_path):
+    (tmp_path / "atoms.dump").write_text(TWO)
+    r = _cdem_vtk(tmp_path, "atoms.dump")
+    assert r.returncode == 0, r.stderr
+    assert "times are step numbers" in r.stdout
+    assert _times(tmp_path / "atoms.pvd") == [0.0, 100.0]
+
+
+def test_a_log_with_two_time_steps_asks_for_one(tmp_path):
+    (tmp_path / "atoms.dump").write_text(TWO)
+    (tmp_path / "log.lammps").write_text("  Time step     : 5e-08\n  Time step     : 1e-07\n")
+    r = _cdem_vtk(tmp_path, "atoms.dump")
+    assert r.returncode == 2 and "give --timestep" in r.stderr

@@ -266,3 +266,36 @@ def read_ave_chunk(path):
     data = np.array(blocks, dtype=float).reshape(len(blocks), nchunks or 0, len(names))
     return {"timestep": np.array(steps, dtype=int), "total": np.array(totals, dtype=int),
             "columns": {name: data[:, :, m] for m, name in enumerate(names)}}
+
+
+def run_timestep(dump):
+    """The time step (s) of the run that wrote a dump, and the file it comes from: the
+    `timestep` line of the run's .info file (the laboratory decks write PREFIX.info beside
+    PREFIX.atoms.dump, PREFIX.dump, ...), else the "Time step :" line that LAMMPS prints at the
+    setup of each run in PREFIX.log or in log.lammps of the dump's folder. Returns (None, None)
+    when no such file is found; ValueError when the log's runs used different time steps."""
+    from pathlib import Path
+    dump = Path(dump)
+    prefixes, name = [], dump.name
+    while "." in name:
+        name = name.rsplit(".", 1)[0]
+        prefixes.append(dump.with_name(name))
+    for prefix in prefixes:
+        info = prefix.with_name(prefix.name + ".info")
+        if info.is_file():
+            for line in info.read_text().splitlines():
+                words = line.split()
+                if len(words) == 2 and words[0] == "timestep":
+                    return float(words[1]), info
+    logs = [p.with_name(p.name + ".log") for p in prefixes] + [dump.with_name("log.lammps")]
+    for log in logs:
+        if log.is_file():
+            steps = {float(line.split(":", 1)[1]) for line in log.read_text().splitlines()
+                     if line.strip().startswith("Time step") and ":" in line}
+            if len(steps) > 1:
+                raise ValueError(f"{log}: runs with different time steps "
+                                 f"({', '.join(f'{s:g}' for s in sorted(steps))}): "
+                                 f"give --timestep")
+            if steps:
+                return steps.pop(), log
+    return None, None

@@ -7,8 +7,13 @@ second series of line cells, with the link attributes (state, d0, dist, n, fs, .
 data. The .vtu files are ASCII VTK XML, written without the vtk package.
 
     cdem vtk atoms.dump                       -> atoms.pvd, atoms/atoms_0000.vtu, ...
-    cdem vtk atoms.dump --links link_rows.dump --timestep 5e-8
+    cdem vtk atoms.dump --links link_rows.dump
                                               -> also atoms_links.pvd, atoms/atoms_links_0000.vtu
+
+The series' times are in seconds: the time step is the run's own, read from the .info file of
+the laboratory decks (PREFIX.info beside PREFIX.atoms.dump) or from the run's log (PREFIX.log,
+or log.lammps beside the dump), where LAMMPS prints it at each run's setup. --timestep gives it
+for a dump without either; without any, the times are step numbers.
 """
 
 from pathlib import Path
@@ -16,7 +21,7 @@ from pathlib import Path
 from ..cli import add_command
 from ..damage import damage_column
 from ..errors import InputError
-from ..lammpsio import read_dump
+from ..lammpsio import read_dump, run_timestep
 from ..vtu import (DEFAULT_LINK_ATTRIBUTES, atom_arrays, link_cells, link_columns, write_pvd,
                    write_vtu)
 
@@ -33,7 +38,8 @@ def register(subparsers):
                    help="damage column, exported as 'damage' (default: the one column named "
                         "like *damage* or *dmg*, if any)")
     p.add_argument("--timestep", type=float,
-                   help="time step, s: the series' times are then in s (default: steps)")
+                   help="time step, s, for a dump whose run left no .info or log beside it "
+                        "(default: the run's own, from its .info or log)")
     p.add_argument("-o", "--output",
                    help="the .pvd file; the .vtu files go in a folder of the same name "
                         "(default: the dump's name with .pvd)")
@@ -100,8 +106,13 @@ def run(args):
     output = args.output or Path(args.dump).with_suffix(".pvd").name
     if not str(output).endswith(".pvd"):
         raise InputError(f"the output must be a .pvd file, not {output}")
-    files = export(args.dump, output, args.links, args.link_attributes, args.damage,
-                   args.timestep)
+    timestep = args.timestep
+    if timestep is None:
+        timestep, source = run_timestep(args.dump)
+        print(f"time step {timestep:g} s from {source}" if source is not None
+              else f"{args.dump}: no .info or log of its run beside it: times are step numbers "
+                   f"(give --timestep for seconds)")
+    files = export(args.dump, output, args.links, args.link_attributes, args.damage, timestep)
     pvds = [f for f in files if str(f).endswith(".pvd")]
     print(f"wrote {' and '.join(map(str, pvds))} ({len(files) - len(pvds)} .vtu files in "
           f"{Path(output).with_suffix('')}/)")
