@@ -46,3 +46,17 @@ def draw_elements(ax, xy, radius, values, norm, cmap="viridis"):
     ax.set_ylim(xy[:, 1].min() - pad, xy[:, 1].max() + pad)
     ax.set_aspect("equal")
     return collection
+
+
+def share_limits(axes):
+    """The same x and y limits on every panel of axes: the union of their limits (so that
+    panels of one specimen line up and compare at a glance)."""
+    import numpy as np
+    axes = list(np.ravel(axes))
+    xs = [ax.get_xlim() for ax in axes]
+    ys = [ax.get_ylim() for ax in axes]
+    x = (min(min(v) for v in xs), max(max(v) for v in xs))
+    y = (min(min(v) for v in ys), max(max(v) for v in ys))
+    for ax in axes:
+        ax.set_xlim(*x)
+        ax.set_ylim(*y)

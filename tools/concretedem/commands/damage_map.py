@@ -100,6 +100,10 @@ def run(args):
         ax.set_xlabel(f"{AXES[plane[0]]} (mm)")
         ax.set_ylabel(f"{AXES[plane[1]]} (mm)")
         ax.set_title(title, fontsize=9)
+    # the cross-sections of one specimen: the same axes in each (the axial cut has its own)
+    sections = [ax for ax, (title, _) in zip(axes[0], panels) if title.startswith("section")]
+    if sections:
+        figures.share_limits(sections)
     fig.colorbar(collection, ax=list(axes[0]), label=figures.DAMAGE_LABEL, shrink=0.85)
     fig.suptitle(f"damage ({name}): {figures.run_name(args.dump)}, step {frame['timestep']}",
                  fontsize=10)

@@ -270,6 +270,8 @@ def damage_figure(runs, path, half_width=None):
             ax.set_xlabel("x (mm)")
             ax.set_ylabel("z (mm)")
             ax.set_title(title, fontsize=8)
+    # one specimen: the same axes in every panel, so that the cuts compare at a glance
+    figures.share_limits([a for row in axes for a in row if a.axison])
     fig.colorbar(collection, ax=[a for row in axes for a in row], label=figures.DAMAGE_LABEL,
                  shrink=0.8)
     fig.suptitle("damage on the axial cut y = 0 (input bar below)", fontsize=10)

@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from .. import figures
-from .. import spall
+from .. import spall, spall_reference
 from ..cli import add_command
 from ..damage import on_cut
 from ..errors import InputError
@@ -158,57 +158,77 @@ def run(args):
 # ---------------------------------------------------------------------------------- figures
 
 def _cut_panel(ax, fig, x, radius, values, cmap, norm, label, title):
-    from matplotlib.collections import EllipseCollection
+    """The elements of the axial cut y = mean (positions x) coloured by values."""
     mask, r = on_cut(x, radius, 1, float(np.mean(x[:, 1])))
-    mm = 1e3 * x[mask][:, [0, 2]]
-    coll = EllipseCollection(2e3 * r, 2e3 * r, np.zeros_like(r), units="xy", offsets=mm,
-                             offset_transform=ax.transData, cmap=cmap, norm=norm,
-                             edgecolors="none")
-    coll.set_array(values[mask])
-    ax.add_collection(coll)
-    pad = 1e3 * radius.max()
-    ax.set_xlim(mm[:, 0].min() - pad, mm[:, 0].max() + pad)
-    ax.set_ylim(mm[:, 1].min() - pad, mm[:, 1].max() + pad)
-    ax.set_aspect("equal")
+    collection = figures.draw_elements(ax, 1e3 * x[mask][:, [0, 2]], 1e3 * r, values[mask],
+                                       norm, cmap)
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("z (mm)")
     ax.set_title(title, fontsize=9)
-    fig.colorbar(coll, ax=ax, label=label, shrink=0.9)
+    fig.colorbar(collection, ax=ax, label=label, shrink=0.9)
 
 
-def draw(name, frames, chunk, r, outdir):
-    """The three figures of a run; returns their paths."""
+def plane_positions(r, first, cols):
+    """The current z (m) of each rupture plane: the centre of mass, now, of the elements of its
+    slice (by initial z), which the separating pieces share."""
+    edges, w = r["edges"], spall.weights(cols)
+    current = []
+    for p in r["planes"]:
+        k = p["index"]
+        inside = (first["z"] >= edges[k]) & (first["z"] < edges[k + 1])
+        current.append(float(np.sum(w[inside] * cols["z"][inside]) / np.sum(w[inside]))
+                       if inside.any() else float(p["z"]))
+    return current
+
+
+def _run_title(name, r):
+    s = r["settings"] or {}
+    return f"{name} ({s.get('test', '?')}, {s.get('model', '?')}, driver {s.get('driver', '?')})"
+
+
+def _plane_line(ax, z_mm, text=None):
+    """A rupture plane across a panel: a dashed line visible on any colour (white halo)."""
+    from matplotlib import patheffects
+    halo = [patheffects.withStroke(linewidth=2.6, foreground="w")]
+    ax.axhline(z_mm, color="k", lw=1.0, ls="--", path_effects=halo, gid="rupture plane")
+    if text:
+        ax.annotate(text, (1.0, z_mm), xycoords=("axes fraction", "data"), xytext=(-3, 4),
+                    textcoords="offset points", ha="right", fontsize=7, path_effects=halo)
+
+
+def map_figure(name, frames, r):
+    """Damage and axial velocity on the axial cut, both at the current positions of the last
+    snapshot (as Figs. 11, 14, 15 of the paper: the fragments apart), with the same axes, and
+    the rupture planes where they are now."""
     plt = figures.pyplot()
     from matplotlib.colors import Normalize, TwoSlopeNorm
-    paths = []
-    cols = sorted_by_id(frames[-1])
+    cols, first = sorted_by_id(frames[-1]), sorted_by_id(frames[0])
     x = np.column_stack([cols["x"], cols["y"], cols["z"]])
     radius = cols["radius"] if "radius" in cols else 0.5 * cols["diameter"]
     t_ms = r["snapshot_time"] * 1e3
-    s = r["settings"] or {}
-    run_title = (f"{name} ({s.get('test', '?')}, {s.get('model', '?')}, driver "
-                 f"{s.get('driver', '?')})")
-
-    # the axial cut: damage at the initial positions (as Fig. 11), axial velocity at the
-    # current ones (as Figs. 14, 15: the fragments apart)
-    first = sorted_by_id(frames[0])
-    x0 = np.column_stack([first["x"], first["y"], first["z"]])
     fig, axes = plt.subplots(1, 2, figsize=(7.5, 7.0), layout="constrained")
-    _cut_panel(axes[0], fig, x0, radius, cols[r["damage_column"]], "viridis", Normalize(0, 1),
-               figures.DAMAGE_LABEL, f"damage at t = {t_ms:.3g} ms, initial positions")
-    for p in r["planes"]:
-        axes[0].axhline(1e3 * p["z"], color="w", lw=0.8, ls=":")
+    _cut_panel(axes[0], fig, x, radius, cols[r["damage_column"]], "viridis", Normalize(0, 1),
+               figures.DAMAGE_LABEL, f"damage at t = {t_ms:.3g} ms")
     vz = cols["vz"]
     span = max(float(np.max(np.abs(vz))), 1e-9)
     _cut_panel(axes[1], fig, x, radius, vz, "coolwarm", TwoSlopeNorm(0.0, -span, span),
                "axial velocity vz (m/s)", f"axial velocity at t = {t_ms:.3g} ms")
-    fig.suptitle(f"axial cut y = {1e3 * np.mean(x0[:, 1]):.2g} mm: {run_title}\n"
-                 f"(dotted: rupture planes)", fontsize=9)
-    paths.append(figures.save(fig, outdir / f"{name}-spall-map.png"))
+    figures.share_limits(axes)
+    for p, z in zip(r["planes"], plane_positions(r, first, cols)):
+        for k, ax in enumerate(axes):
+            _plane_line(ax, 1e3 * z, f"Z_c = {1e3 * p['Z_c']:.0f} mm" if k == 1 else None)
+    fig.suptitle(f"axial cut y = {1e3 * np.mean(x[:, 1]):.2g} mm: {_run_title(name, r)}\n"
+                 f"(dashed: rupture planes; current positions)", fontsize=9)
+    return fig
 
-    # the profile along the axis
+
+def profile_figure(name, frames, r):
+    """Mean damage and axial velocity of the slices against their initial z, the planes."""
+    plt = figures.pyplot()
+    cols, first = sorted_by_id(frames[-1]), sorted_by_id(frames[0])
+    t_ms = r["snapshot_time"] * 1e3
     prof = r["profile"]
-    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    fig, ax = plt.subplots(figsize=(6.4, 4.6), layout="constrained")
     mm = 1e3 * prof["centre"]
     ax.plot(mm, prof["mean_damage"], "o-", ms=3, label="mean damage of the slice")
     ax.axhline(r["damage_threshold"], color="0.5", lw=0.8, ls="--",
@@ -222,35 +242,77 @@ def draw(name, frames, chunk, r, outdir):
     index = np.clip(np.searchsorted(edges, first["z"], side="right") - 1, 0, len(edges) - 2)
     w = spall.weights(first)
     mass = np.bincount(index, weights=w, minlength=len(edges) - 1)
-    mom = np.bincount(index, weights=w * vz, minlength=len(edges) - 1)
+    mom = np.bincount(index, weights=w * cols["vz"], minlength=len(edges) - 1)
     with np.errstate(invalid="ignore", divide="ignore"):
         right.plot(mm, mom / mass, "s-", ms=2.5, color="C3", lw=0.8,
                    label="mean axial velocity")
     right.set_ylabel("axial velocity (m/s)", color="C3")
     for p in r["planes"]:
         ax.axvline(1e3 * p["z"], color="k", lw=0.8, ls=":")
-        ax.annotate(f"Z_c = {1e3 * p['Z_c']:.0f} mm", (1e3 * p["z"], 0.95), fontsize=7,
-                    ha="center")
-    ax.set_title(f"damage and velocity along the axis at t = {t_ms:.3g} ms: {run_title}",
-                 fontsize=9)
+        ax.annotate(f"Z_c = {1e3 * p['Z_c']:.0f} mm", (1e3 * p["z"], 1.0),
+                    xycoords=("data", "axes fraction"), xytext=(0, 2),
+                    textcoords="offset points", fontsize=7, ha="center", va="bottom")
+    ax.set_title(f"damage and velocity along the axis at t = {t_ms:.3g} ms: "
+                 f"{_run_title(name, r)}", fontsize=9, pad=14)
     lines = ax.get_legend_handles_labels()
     lines2 = right.get_legend_handles_labels()
-    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], fontsize=7, loc="center right")
-    fig.tight_layout()
-    paths.append(figures.save(fig, outdir / f"{name}-spall-profile.png"))
+    # below the axis label, off the data
+    ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], fontsize=7, loc="upper center",
+              bbox_to_anchor=(0.5, -0.13), ncol=3, frameon=False)
+    return fig
 
-    # histories: broken links, stress at the planes (and the x-t stress map), fragment V_e
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), layout="constrained")
+
+def active_until(r, fraction=0.95):
+    """The end of the active window (s after impact): the time by which the broken links
+    reached `fraction` of their final count, or the last rupture, whichever is later (at
+    least 300 us), with a margin of a half, and not past the end of the run."""
+    t, broken = np.asarray(r["link_time"], float), np.asarray(r["link_broken"], float)
+    ends = [300e-6] + [p["t_rupture"] for p in r["planes"] if p["t_rupture"] is not None]
+    if t.size and broken[-1] > 0:
+        ends.append(float(t[np.argmax(broken >= fraction * broken[-1])]))
+    last = max([float(t[-1]) if t.size else 0.0, float(np.max(r["chunk_times"]))])
+    return min(1.5 * max(ends), last)
+
+
+def references(r):
+    """(sigma_td of the experiment, the paper's V_e values) for the run's test and model:
+    Table 1 and Table 2 ('rate' unless the run is 'strong')."""
+    s = r["settings"] or {}
+    test = s.get("test")
+    experiment = spall_reference.EXPERIMENTS.get(test)
+    model = "strong" if s.get("model") == "strong" else "rate"
+    simulation = spall_reference.SIMULATIONS.get((test, model))
+    return (experiment["sigma_td"] if experiment else None,
+            tuple(simulation["V_e"]) if simulation else (), model)
+
+
+def _legend_outside(ax):
+    """The legend below the panel's axis label, off the data."""
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2,
+              frameon=False)
+
+
+def history_figure(name, r):
+    """Broken links, the stress of the slices, the stress of the planes' slices and the
+    relative velocity of the pieces, over the active window, with the experiment's sigma_td
+    and the paper's V_e."""
+    plt = figures.pyplot()
+    from matplotlib.colors import TwoSlopeNorm
+    sigma_td, paper_V_e, model = references(r)
+    test = (r["settings"] or {}).get("test", "?")
+    t_end_us = 1e6 * active_until(r)
+    fig, axes = plt.subplots(2, 2, figsize=(10, 8.0), layout="constrained")
     ax = axes[0, 0]
     ax.plot(1e6 * r["link_time"], r["link_broken"], lw=1.0)
+    ax.set_xlim(0, t_end_us)
     ax.set_xlabel("time after impact (µs)")
     ax.set_ylabel("broken links")
     ax.set_title(f"broken links of {r['links_created']} created", fontsize=9)
     ax.grid(True, alpha=0.3)
     ax = axes[0, 1]
+    edges = r["edges"]
     t_us = 1e6 * r["chunk_times"]
-    tmax = max([p["t_rupture"] or 0 for p in r["planes"]] + [300e-6]) * 1e6 * 1.5
-    shown = t_us <= tmax
+    shown = t_us <= t_end_us
     sig = 1e-6 * r["sigma"][shown]
     lim = max(float(np.nanmax(np.abs(sig))), 1e-9)
     image = ax.imshow(sig, aspect="auto", origin="lower", cmap="coolwarm",
@@ -259,7 +321,7 @@ def draw(name, frames, chunk, r, outdir):
     fig.colorbar(image, ax=ax, label="homogenized axial stress (MPa, tension > 0)")
     for p in r["planes"]:
         ax.axvline(1e3 * p["z"], color="k", lw=0.6, ls=":")
-    ax.set_xlabel("z (mm)")
+    ax.set_xlabel("initial z (mm)")
     ax.set_ylabel("time after impact (µs)")
     ax.set_title("homogenized axial stress of the slices", fontsize=9)
     ax = axes[1, 0]
@@ -270,24 +332,36 @@ def draw(name, frames, chunk, r, outdir):
             ax.axvline(1e6 * p["t_rupture"], color=f"C{j}", lw=0.6, ls=":")
         if p["sigma_hom"] is not None:
             ax.plot(1e6 * p["t_sigma_hom"], 1e-6 * p["sigma_hom"], "o", color=f"C{j}", ms=4)
-    ax.set_xlim(0, tmax)
+    if sigma_td is not None:
+        ax.axhline(1e-6 * sigma_td, color="k", lw=0.8, ls="--", gid="reference sigma_td",
+                   label=f"experiment {test}: σ_td = {1e-6 * sigma_td:.1f} MPa")
+    ax.set_xlim(0, t_end_us)
     ax.set_xlabel("time after impact (µs)")
     ax.set_ylabel("homogenized axial stress (MPa)")
     ax.set_title("stress of the planes' slices (dot: before rupture)", fontsize=9)
     ax.grid(True, alpha=0.3)
-    if r["planes"]:
-        ax.legend(fontsize=7)
+    if ax.get_legend_handles_labels()[0]:
+        _legend_outside(ax)
     ax = axes[1, 1]
     for j, p in enumerate(r["planes"]):
         ts = np.array(p["V_e_series"])
         ax.plot(1e3 * ts[:, 0], ts[:, 1], "o-", ms=2.5, lw=0.8,
                 label=f"plane {j + 1}: V_e = {p['V_e']:.2f} m/s")
+    for k, v in enumerate(paper_V_e):
+        ax.axhline(v, color="k", lw=0.8, ls=("--", "-.")[k % 2], gid="reference V_e",
+                   label=f"paper, {test} {model}: V_e = {v:.1f} m/s")
     ax.set_xlabel("time after impact (ms)")
     ax.set_ylabel("relative velocity of the pieces (m/s)")
     ax.set_title("fragments: free side minus impacted side", fontsize=9)
     ax.grid(True, alpha=0.3)
-    if r["planes"]:
-        ax.legend(fontsize=7)
-    fig.suptitle(f"spalling run {run_title}", fontsize=10)
-    paths.append(figures.save(fig, outdir / f"{name}-spall-history.png"))
-    return paths
+    if ax.get_legend_handles_labels()[0]:
+        _legend_outside(ax)
+    fig.suptitle(f"spalling run {_run_title(name, r)}", fontsize=10)
+    return fig
+
+
+def draw(name, frames, chunk, r, outdir):
+    """The three figures of a run; returns their paths."""
+    return [figures.save(map_figure(name, frames, r), outdir / f"{name}-spall-map.png"),
+            figures.save(profile_figure(name, frames, r), outdir / f"{name}-spall-profile.png"),
+            figures.save(history_figure(name, r), outdir / f"{name}-spall-history.png")]
