@@ -136,3 +136,22 @@ def test_restart_continues_exactly(tmp_path, serial_run, datafile, nprocs):
     assert thermo[0]["c_links[3]"][-1] == ref_thermo[0]["c_links[3]"][-1] > 0
     scale = np.abs(positions(ref_atoms)).max()
     np.testing.assert_allclose(positions(atoms), positions(ref_atoms), rtol=0, atol=1e-10 * scale)
+
+
+def test_the_example_block_breaks_in_its_gauge_length_not_at_its_grips(tmp_path):
+    """examples/block/in.block as the demo runs it (4,000 steps): every broken link lies
+    between the gauge's ends (z = 2.25 to 5.75 cells; the grips are the held bottom and the
+    pulled top layer), and enough break to show a crack. A uniform block breaks at the grips:
+    its broken links are next to the top and bottom layers."""
+    run_deck(BLOCK, tmp_path, variables={"potfile": POT})
+    first, last = read_dump(tmp_path / "atoms.dump")[0], read_dump(tmp_path / "link_rows.dump")[-1]
+    z0 = dict(zip(first["columns"]["id"].astype(int), first["columns"]["z"]))
+    rows = last["columns"]
+    p1, p2, state = (rows[c] for c in list(rows)[:3])      # patom1 patom2 state of in.block
+    broken = state == 2
+    assert broken.sum() >= 50, f"only {broken.sum()} links broke: no crack to show"
+    cell = 2.0e-3 * np.sqrt(2.0)
+    middle = np.array([0.5 * (z0[int(i)] + z0[int(j)]) for i, j in zip(p1[broken], p2[broken])])
+    assert middle.min() > 2.25 * cell and middle.max() < 5.75 * cell, \
+        (f"broken links from z = {middle.min() / cell:.2f} to {middle.max() / cell:.2f} cells: "
+         f"outside the gauge (2.25 to 5.75)")
