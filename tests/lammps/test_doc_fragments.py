@@ -74,8 +74,29 @@ TABLES = {
     "grading.txt": "# diameter (m)  cumulative volume fraction\n1e-3 0\n2e-3 0.4\n3e-3 1\n",
 }
 
-# which stub a document's fragments need (default: STUB_BLOCK)
-STUBS = {"doc/create_packing.md": STUB_BOX}
+# the specimen of doc/howto.md's packing fragment, small, for its deck fragment (run short)
+STUB_HOWTO_SPECIMEN = """# --- stub: mine.data, a small cylinder of the spalling recipe ---
+units           si
+atom_style      sphere
+atom_modify     map array
+boundary        f f f
+region          box block -0.012 0.012 -0.012 0.012 -0.002 0.022 units box
+create_box      1 box
+region          specimen cylinder z 0.0 0.0 0.010 0.0 0.020 units box
+create_packing  1 specimen dmin 1.5e-3 dmax 4.0e-3 distribution uniform fraction 0.56 &
+                seed 7 specimen_density 2350
+comm_modify     cutoff 6.0e-3
+write_data      mine.data
+clear
+variable        max_strain index 2e-5
+"""
+
+# which stub a document's fragments need (by document or by fragment; default: STUB_BLOCK;
+# "" for a fragment that is a whole deck)
+STUBS = {"doc/create_packing.md": STUB_BOX,
+         ("doc/howto.md", "# in.packing: a 20 mm x 40 mm cylinder of the spalling recipe -> mine.data"): "",
+         ("doc/howto.md", "# in.mine: uniaxial compression of mine.data in uniaxial stress"):
+             STUB_HOWTO_SPECIMEN}
 
 # fragments of alternatives, run in parts: "paragraphs", or lists of 1-based command lines
 PARTS = {
@@ -101,6 +122,8 @@ SUBSTITUTE = {
         {"/path/to/concreteplugin.so": PLUGIN},
     ("doc/pair_concrete.md", "pair_style concrete gamma 1.5"):
         {"../../potentials/illustrative.concrete": str(POTENTIAL)},
+    ("doc/howto.md", "# in.mine: uniaxial compression of mine.data in uniaxial stress"):
+        {"index potentials/": f"index {ROOT / 'potentials'}/"},
 }
 
 
@@ -127,7 +150,7 @@ def fragments():
 def deck_of(block, text):
     """The fragment between the stub and a short run."""
     doc = str(block.path.relative_to(ROOT))
-    stub = STUBS.get(doc, STUB_BLOCK)
+    stub = STUBS.get(block.key, STUBS.get(doc, STUB_BLOCK))
     commands = [line.split()[0] for line in text.splitlines() if line.split()]
     before, after = stub, ""
     if stub is STUB_BLOCK:
@@ -166,7 +189,7 @@ def test_the_marks_name_fragments_that_exist():
     keys = {(*b.key, part) for b, part, _ in fragments()}
     blocks = {b.key for b, _, _ in fragments()}
     assert all(k in keys for k in EXPECTED_FAILURES), "a stale expected failure"
-    for table in (PARTS, SUBSTITUTE):
+    for table in (PARTS, SUBSTITUTE, {k: v for k, v in STUBS.items() if isinstance(k, tuple)}):
         assert all(k in blocks for k in table), f"a stale entry: {set(table) - blocks}"
 
 
