@@ -94,7 +94,8 @@ variable        max_strain index 2e-5
 # which stub a document's fragments need (by document or by fragment; default: STUB_BLOCK;
 # "" for a fragment that is a whole deck)
 STUBS = {"doc/create_packing.md": STUB_BOX,
-         ("doc/howto.md", "# in.packing: a 20 mm x 40 mm cylinder of the spalling recipe -> mine.data"): "",
+         ("doc/howto.md", "# in.packing: a 20 mm x 40 mm cylinder, the spalling concrete's "
+                          "element sizes -> mine.data"): "",
          ("doc/howto.md", "# in.mine: uniaxial compression of mine.data in uniaxial stress"):
              STUB_HOWTO_SPECIMEN}
 
