@@ -1,9 +1,11 @@
 """The examples' commands, run in a copy of the repository, leave `git status` clean: every file
 they write is covered by .gitignore. The decks are run short (-var nsteps, a short striker, a
 short tend) but write every file of a full run; the post-processing commands are those of the
-examples' READMEs. The same runs check the logs of the decks whose set-up no longer warns:
-the specimen decks (no "Communication cutoff is 0.0" at write_data) and
-examples/calibration/in.wave (one set-up run with the pair style and an integrator)."""
+examples' READMEs. The spalling README's first command runs as written from examples/spalling and leaves the
+specimen in examples/specimens. The same runs check that the logs of the specimen decks (no
+"Communication cutoff is 0.0" at write_data), of the block and compression examples and of
+examples/calibration/in.wave (one set-up run with the pair style and an integrator) have no
+set-up warnings."""
 
 import os
 import shutil
@@ -14,6 +16,9 @@ from pathlib import Path
 import pytest
 
 from lmprun import LMP, run_deck
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tools"))
+from docblocks import blocks  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
 CDEM = [sys.executable, str(ROOT / "tools" / "cdem")]
@@ -37,6 +42,9 @@ def clone(tmp_path_factory):
         if source.is_file():
             (copy / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(source, copy / name)
+    # build/lmp where the READMEs call it (build/ is ignored, as in a checkout)
+    (copy / "build").mkdir()
+    (copy / "build" / "lmp").symlink_to(LMP)
     git("init", "-q", cwd=copy)
     git("add", "-A", cwd=copy)
     git("-c", "user.name=t", "-c", "user.email=t@t", "commit", "-qm", "tracked", cwd=copy)
@@ -65,20 +73,27 @@ def new_files(clone):
 def test_the_examples_commands_leave_git_status_clean(clone):
     ex = clone / "examples"
     # specimens (examples/specimens/README.md, the laboratories' first commands)
-    lmp(ex / "specimens", "-in", "in.compression")
-    lmp(ex / "specimens", "-in", "in.spalling", "-log", "spalling.log")
-    for log in (ex / "specimens" / "log.lammps", ex / "specimens" / "spalling.log"):
+    out = lmp(ex / "specimens", "-in", "in.compression")
+    # examples/spalling/README.md's first command, as written, from examples/spalling
+    first = next(b for b in blocks(ex / "spalling" / "README.md")).text.splitlines()[0]
+    shell = subprocess.run(["bash", "-c", first.split("#")[0]], cwd=ex / "spalling",
+                           capture_output=True, text=True, timeout=300)
+    assert shell.returncode == 0, shell.stdout + shell.stderr
+    assert (ex / "specimens" / "spalling.data").is_file(), \
+        f"'{first}' run in examples/spalling did not write examples/specimens/spalling.data"
+    for name, text in (("in.compression", out), ("in.spalling", shell.stdout)):
         for noise in SETUP_NOISE:
-            assert noise not in log.read_text(), f"{log.name}: '{noise}'"
-    (ex / "specimens" / "spalling.log").unlink()    # -log was only for the check above
+            assert noise not in text, f"{name}: '{noise}'"
     # block (examples/block/README.md)
-    lmp(ex / "block", "-in", "in.block", "-var", "nsteps", "1000")
+    out = lmp(ex / "block", "-in", "in.block", "-var", "nsteps", "1000")
+    assert not [noise for noise in SETUP_NOISE if noise in out], "in.block warns at its set-up"
     for args in (["curve", "log.lammps"], ["links", "log.lammps", "--initial", "c_links[1]"],
                  ["map", "atoms.dump"], ["vtk", "atoms.dump", "--links", "link_rows.dump"],
                  ["profile", "atoms.dump"]):
         cdem(ex / "block", *args)
     # compression (examples/compression/README.md)
-    lmp(ex / "compression", "-in", "in.compression", "-var", "nsteps", "200")
+    out = lmp(ex / "compression", "-in", "in.compression", "-var", "nsteps", "200")
+    assert not [noise for noise in SETUP_NOISE if noise in out], "in.compression warns"
     cdem(ex / "compression", "curve", "stress_strain.txt", "--strain", "v_strain",
          "--stress", "v_stress")
     # SHPB (examples/shpb/README.md), a 20 mm striker: the same files as a full run
