@@ -63,10 +63,6 @@ NOT_PARSED = {
 MPIRUN_OPTIONS_WITH_VALUE = {"-np", "-n", "--map-by", "--bind-to"}
 
 
-def _key(block):
-    return block.key
-
-
 @pytest.mark.parametrize("block", [b for b in BLOCKS if b.kind in ("text", "python")],
                          ids=lambda b: b.where)
 def test_every_block_that_is_not_run_is_listed_with_its_reason(block):
@@ -193,7 +189,7 @@ def check_lmp(argv, cwd):
 
 
 def check_command(command):
-    """Problems of one command line; [] when it is fine, or (None, reason) when not parsed."""
+    """What is wrong with one command line, or None (it parses, or NOT_PARSED lists it)."""
     words = list(command.words)
     while words and re.fullmatch(r"[A-Z_]+=\S*", words[0]):
         words.pop(0)
@@ -209,7 +205,7 @@ def check_command(command):
     if Path(program).name == "python3":
         if argv[:2] == ["-m", "concretedem"]:
             return parse_cdem(argv[2:])
-        if argv[:1] == ["-c"]:
+        if argv[:1] == ["-c"] and "python3 -c" in NOT_PARSED:
             return None
         return f"{program} {argv[:1]}: not a command the test knows"
     rel = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
