@@ -96,13 +96,14 @@ def test_spall_history_over_the_active_window_with_the_references(spall_run):
     frames, r = spall_run
     fig = spall_command.history_figure("BE12-rate", r)
     links_ax, stress_ax, velocity_ax = fig.axes[0], fig.axes[2], fig.axes[3]
-    # the window: 1.5 x the latest of 300 us, the ruptures (60 and 70 us) and the time 95 % of
-    # the links have broken, not past the run's end (300 us)
+    # the windows, not past the run's end: the links' 1.5 x the later of the last rupture
+    # (70 us) and the time 95 % of them have broken; the stresses' 1.5 x the later of 300 us
+    # and the last rupture
     t, broken = r["link_time"], r["link_broken"]
+    end = max(t[-1], r["chunk_times"].max())
     t95 = t[np.argmax(broken >= 0.95 * broken[-1])]
-    window = min(1.5 * max(300e-6, 70e-6, t95), max(t[-1], r["chunk_times"].max()))
-    assert links_ax.get_xlim() == pytest.approx((0.0, 1e6 * window))
-    assert stress_ax.get_xlim() == pytest.approx((0.0, 1e6 * window))
+    assert links_ax.get_xlim() == pytest.approx((0.0, 1e6 * min(1.5 * max(70e-6, t95), end)))
+    assert stress_ax.get_xlim() == pytest.approx((0.0, 1e6 * min(1.5 * 300e-6, end)))
     sigma_td = [line.get_ydata()[0] for line in stress_ax.get_lines()
                 if line.get_gid() == "reference sigma_td"]
     assert sigma_td == [pytest.approx(1e-6 * EXPERIMENTS["BE12"]["sigma_td"])]

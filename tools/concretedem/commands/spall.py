@@ -262,14 +262,19 @@ def profile_figure(name, frames, r):
     return fig
 
 
-def active_until(r, fraction=0.95):
-    """The end of the active window (s after impact): the time by which the broken links
-    reached `fraction` of their final count, or the last rupture, whichever is later (at
-    least 300 us), with a margin of a half, and not past the end of the run."""
+def active_until(r, fraction=None):
+    """The end of an active window (s after impact), not past the end of the run: with a
+    fraction, of the broken links: 1.5 times the later of the last rupture and the time by
+    which they reached `fraction` of their final count; without, of the stress waves: 1.5
+    times the later of the last rupture and 300 us."""
     t, broken = np.asarray(r["link_time"], float), np.asarray(r["link_broken"], float)
-    ends = [300e-6] + [p["t_rupture"] for p in r["planes"] if p["t_rupture"] is not None]
-    if t.size and broken[-1] > 0:
+    ends = [p["t_rupture"] for p in r["planes"] if p["t_rupture"] is not None]
+    if fraction is None:
+        ends.append(300e-6)
+    elif t.size and broken[-1] > 0:
         ends.append(float(t[np.argmax(broken >= fraction * broken[-1])]))
+    else:
+        ends.append(float(t[-1]) if t.size else 300e-6)
     last = max([float(t[-1]) if t.size else 0.0, float(np.max(r["chunk_times"]))])
     return min(1.5 * max(ends), last)
 
@@ -293,18 +298,19 @@ def _legend_outside(ax):
 
 
 def history_figure(name, r):
-    """Broken links, the stress of the slices, the stress of the planes' slices and the
-    relative velocity of the pieces, over the active window, with the experiment's sigma_td
-    and the paper's V_e."""
+    """Broken links (over the time they break), the stress of the slices and of the planes'
+    slices (over the time the waves act), the relative velocity of the pieces (over the run),
+    with the experiment's sigma_td and the paper's V_e."""
     plt = figures.pyplot()
     from matplotlib.colors import TwoSlopeNorm
     sigma_td, paper_V_e, model = references(r)
     test = (r["settings"] or {}).get("test", "?")
+    links_end_us = 1e6 * active_until(r, fraction=0.95)
     t_end_us = 1e6 * active_until(r)
     fig, axes = plt.subplots(2, 2, figsize=(10, 8.0), layout="constrained")
     ax = axes[0, 0]
     ax.plot(1e6 * r["link_time"], r["link_broken"], lw=1.0)
-    ax.set_xlim(0, t_end_us)
+    ax.set_xlim(0, links_end_us)
     ax.set_xlabel("time after impact (µs)")
     ax.set_ylabel("broken links")
     ax.set_title(f"broken links of {r['links_created']} created", fontsize=9)
