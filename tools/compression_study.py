@@ -214,6 +214,10 @@ def figure(results, path, fc_target):
     plt.close(fig)
 
 
+def _read(path):
+    return path.read_text() if path.is_file() else ""
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -238,6 +242,9 @@ def main(argv=None):
     p.add_argument("--timeout", type=float, default=5400)
     p.add_argument("--out", default="study")
     p.add_argument("--list", action="store_true", help="list the variants and exit")
+    p.add_argument("--table-only", action="store_true",
+                   help="run nothing: the table, JSON and figure of the variants whose two tests "
+                   "have finished in --out (the others are left out and named)")
     p.add_argument("--peer", nargs=2, metavar=("COMPRESSION", "TENSION"),
                    help="curve files of tools/yade_cpm_uniaxial.py on the same specimen: a row "
                    "for YADE's CPM, measured by the same criteria")
@@ -267,6 +274,14 @@ def main(argv=None):
     base["E_measured"] = args.E_measured or base["E"]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.table_only:
+        finished = [n for n in names if all(
+            "Total wall time" in _read(out / n / m / "log.lammps")
+            for m in ("tension", "compression"))]
+        missing = [n for n in names if n not in finished]
+        if missing:
+            print(f"not finished, left out: {', '.join(missing)}", file=sys.stderr)
+        names = finished
     done = run_parallel([functools.partial(run_variant, n, args, base) for n in names],
                         jobs=args.jobs)
     results = dict(done)

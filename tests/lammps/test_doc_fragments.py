@@ -110,12 +110,7 @@ PARTS = {
 }
 
 # (document, first line of the fragment, part) -> why it fails
-EXPECTED_FAILURES = {
-    ("doc/fix_platen.md", "fix bot bot platen axis z velocity table v.table", 1): (
-        "LAMMPS's equal-style variables have no min(): `variable vtop equal "
-        "-0.05*min(time/1e-4,1.0)` stops (a ramp is written with ternary() or a table)",
-        "Invalid special function min()"),
-}
+EXPECTED_FAILURES = {}
 
 # text substituted into a fragment before it runs (paths a user replaces with theirs)
 SUBSTITUTE = {
