@@ -26,7 +26,8 @@ import numpy as np  # noqa: E402
 
 from concretedem.calibration import run_parallel  # noqa: E402
 from concretedem.compression_study import (compression_metrics, criteria,  # noqa: E402
-                                           model_code_fracture_energy, tension_metrics)
+                                           initial_modulus, model_code_fracture_energy,
+                                           tension_metrics)
 from concretedem.concrete_file import read_parameter_file  # noqa: E402
 from concretedem.uniaxial import (COEFFS, UNIAXIAL_STRESS, Specimen,  # noqa: E402
                                   read_curve, run_uniaxial)
@@ -129,12 +130,13 @@ def run_variant(name, args, base):
 
 def metrics_of(name, curves, args, base):
     t, c = curves["tension"], curves["compression"]
-    tm = tension_metrics(t.strain, t.stress, t.strain_platens, args.length, base["E_measured"])
+    E = initial_modulus(t.strain, t.stress)
+    tm = tension_metrics(t.strain, t.stress, t.strain_platens, args.length, E)
     cm = compression_metrics(c.strain, c.stress, c.lateral, c.broken, c.softening, c.links,
                              c.strain_platens)
     coeffs, _, _ = variant_settings(name, base)
     crit = criteria(cm, tm, args.target_ratio, args.fc)
-    return {"name": name, "description": VARIANTS[name][0], "T": coeffs["T"],
+    return {"name": name, "description": VARIANTS[name][0], "T": coeffs["T"], "E": E,
             "ft": tm.ft, "ft/T": tm.ft / coeffs["T"], "fc": cm.fc, "fc/ft": cm.fc / tm.ft,
             "strain_peak": cm.strain_peak, "lateral": cm.lateral_ratio,
             "dilatancy": cm.dilatancy_onset, "broken": cm.broken, "damaged": cm.damaged,
@@ -151,12 +153,13 @@ def peer_row(compression, tension, args, base, name="YADE CPM"):
     c = np.loadtxt(compression, comments="#", ndmin=2)
     t = np.loadtxt(tension, comments="#", ndmin=2)
     links = float(c[0, 7])
-    tm = tension_metrics(t[:, 1], t[:, 2], t[:, 6], args.length, base["E_measured"])
+    E = initial_modulus(t[:, 1], t[:, 2])
+    tm = tension_metrics(t[:, 1], t[:, 2], t[:, 6], args.length, E)
     cm = compression_metrics(c[:, 1], c[:, 2], c[:, 3], c[:, 5], c[:, 4] - c[:, 5], links,
                              c[:, 6])
     crit = criteria(cm, tm, args.target_ratio, args.fc)
     return {"name": name, "description": "YADE 2023.02a CPM, tools/yade_cpm_uniaxial.py",
-            "T": float("nan"), "ft": tm.ft, "ft/T": float("nan"), "fc": cm.fc,
+            "T": float("nan"), "E": E, "ft": tm.ft, "ft/T": float("nan"), "fc": cm.fc,
             "fc/ft": cm.fc / tm.ft, "strain_peak": cm.strain_peak, "lateral": cm.lateral_ratio,
             "dilatancy": cm.dilatancy_onset, "broken": cm.broken, "damaged": cm.damaged,
             "post_peak": cm.post_peak, "end": cm.end, "tension_linearity": tm.linearity,
@@ -169,10 +172,10 @@ def fmt(x, spec=".2f"):
 
 
 def table(rows, gf_mc):
-    head = ("| variant | ft (MPa) | fc (MPa) | ft/T | fc/ft | eps at peak | lat/ax 0.5 / 0.9 / peak | volume grows at "
+    head = ("| variant | E (GPa) | ft (MPa) | fc (MPa) | ft/T | fc/ft | eps at peak | lat/ax 0.5 / 0.9 / peak | volume grows at "
             "| broken 0.9 fc / peak | damaged 0.9 fc / peak | stress at 1.5 / 2 x eps_peak "
             "| tension peak strain / (ft/E) | G_F (J/m2) | criteria met |")
-    lines = [head, "|" + " --- |" * 14]
+    lines = [head, "|" + " --- |" * 15]
     for r in rows:
         post = r["post_peak"]
         if post[2.0] is None:
@@ -182,7 +185,7 @@ def table(rows, gf_mc):
             post_text = f"{fmt(post[1.5])} / {fmt(post[2.0])}"
         met = sum(1 for v in r["criteria"].values() if v[1])
         lines.append(
-            f"| {r['name']} | {r['ft'] / 1e6:.2f} | {r['fc'] / 1e6:.1f} | {fmt(r['ft/T'])} | {r['fc/ft']:.1f} | {r['strain_peak']:.2e} | "
+            f"| {r['name']} | {r['E'] / 1e9:.1f} | {r['ft'] / 1e6:.2f} | {r['fc'] / 1e6:.1f} | {fmt(r['ft/T'])} | {r['fc/ft']:.1f} | {r['strain_peak']:.2e} | "
             f"{fmt(r['lateral'][0.5])} / {fmt(r['lateral'][0.9])} / {fmt(r['lateral'][1.0])} | "
             f"{r['dilatancy']:.2f} fc | {100 * r['broken'][0.9]:.1f} / "
             f"{100 * r['broken'][1.0]:.1f} % | {100 * r['damaged'][0.9]:.1f} / "
@@ -226,8 +229,6 @@ def main(argv=None):
     p.add_argument("--radius", type=float, help="cylinder radius (m)")
     p.add_argument("--potential", help="parameter file: E, nu, alpha, beta, chi, T, c, phi_i, "
                    "phi_c, zeta of every variant (variants override some)")
-    p.add_argument("--E-measured", type=float, default=None,
-                   help="the assembly's E for ft/E (default: the file's E)")
     p.add_argument("--gamma", type=float, default=1.5)
     p.add_argument("--fc", type=float, default=42e6, help="target fc (Pa), for G_F's "
                    "Model Code value and the stop of runs far above it")
@@ -271,7 +272,6 @@ def main(argv=None):
     if not Path(args.data).is_file():
         print(f"compression_study.py: no specimen file {args.data}", file=sys.stderr)
         return 2
-    base["E_measured"] = args.E_measured or base["E"]
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     if args.table_only:

@@ -90,3 +90,14 @@ def test_criteria_pass_and_fail_where_they_should():
     comp_bad = compression_metrics(eps, stress, 3 * lateral, 4 * broken, links=1000)
     c = criteria(comp_bad, tens, 10.5, 42e6)
     assert not c["lateral/axial at 0.9 fc"][1] and not c["broken at the peak"][1]
+
+
+def test_initial_modulus_is_the_slope_before_the_peak():
+    from concretedem.compression_study import initial_modulus
+    fc, eps0, nu, a, eps, stress, lateral, broken = parabola_curve()
+    # between 0.1 and 0.4 fc the parabola's chord slope; its tangent at 0 is 2 fc / eps0
+    x1, x2 = 1 - np.sqrt(0.9), 1 - np.sqrt(0.6)
+    E = initial_modulus(eps, stress)
+    assert 2 * fc / eps0 * (1 - x2) < E < 2 * fc / eps0 * (1 - x1)
+    line = 30e9 * eps[:100]
+    assert initial_modulus(eps[:100], line) == pytest.approx(30e9, rel=1e-9)

@@ -80,6 +80,18 @@ class TensionMetrics:
     end_stress: float        # stress at the end of the test over ft (the energy misses the rest)
 
 
+def initial_modulus(strain, stress, lo=0.1, hi=0.4):
+    """The slope of stress against strain between lo and hi times the peak stress, before the
+    peak (a least-squares line): the test's elastic modulus."""
+    strain, stress = np.asarray(strain, float), np.asarray(stress, float)
+    k = int(np.argmax(stress))
+    peak = stress[k]
+    keep = (stress[:k + 1] >= lo * peak) & (stress[:k + 1] <= hi * peak)
+    if keep.sum() < 3:
+        raise ValueError("initial_modulus: fewer than 3 points between the bounds")
+    return float(np.polyfit(strain[:k + 1][keep], stress[:k + 1][keep], 1)[0])
+
+
 def tension_metrics(strain, stress, strain_platens, length, E):
     """The tension criteria of one curve: ft, the strain at the peak against ft/E and the
     fracture energy G_F = (1/A) integral F d(delta) = length integral sigma d(eps_platens),
