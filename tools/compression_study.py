@@ -84,6 +84,16 @@ VARIANTS = {
                            "c (1 - D), re-closing, phi_i 40", dict(rotation="yes"),
                            "softening bilinear knee_force 0.2 knee_zeta 1 cohesion_damage yes "
                            "reclose yes", {"zeta": 30, "phi_i": 40}),
+    "rot-bl-k2-cd-rc-c2": ("rot-bl-k2-cd-rc with twice the cohesion c", dict(rotation="yes"),
+                           "softening bilinear knee_force 0.25 knee_zeta 2 cohesion_damage yes "
+                           "reclose yes", {"zeta": 30, "c": "2x"}),
+    "rot-bl-k2-cd-rc-phi40": ("rot-bl-k2-cd-rc with phi_i 40", dict(rotation="yes"),
+                              "softening bilinear knee_force 0.25 knee_zeta 2 cohesion_damage "
+                              "yes reclose yes", {"zeta": 30, "phi_i": 40}),
+    "rot-bl-k4-cd-rc": ("free rotations, bilinear (0.25 T S at 5 u_e, zero at 31 u_e), "
+                        "c (1 - D), re-closing", dict(rotation="yes"), "softening bilinear "
+                        "knee_force 0.25 knee_zeta 4 cohesion_damage yes reclose yes",
+                        {"zeta": 30}),
     "bl-rc": ("rotations inhibited, bilinear (0.2 T S at 2 u_e, zero at 31 u_e), re-closing", {},
               "softening bilinear knee_force 0.2 knee_zeta 1 reclose yes", {"zeta": 30}),
 }
@@ -95,7 +105,9 @@ def variant_settings(name, base):
     coeffs = {k: base[k] for k in COEFFS}
     extra = []
     for key, value in overrides.items():
-        if key in COEFFS:
+        if key in COEFFS and isinstance(value, str) and value.endswith("x"):
+            coeffs[key] = float(value[:-1]) * base[key]    # "2x": twice the file's value
+        elif key in COEFFS:
             coeffs[key] = value
         else:    # a law keyword with a value relative to the coefficients ("3c")
             if isinstance(value, str) and value.endswith("c"):
