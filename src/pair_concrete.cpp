@@ -73,7 +73,7 @@ static constexpr double DEG2RAD = PI / 180.0;
 
 PairConcrete::PairConcrete(LAMMPS *lmp) :
     Pair(lmp), gamma(1.0), links_setup(1), rate_kind(RATE_NONE), rate_tau(-1.0), rate_cohesion(0),
-    tau(0.0), shear_rupture(0), shear_rupture_given(0), rotation_given(0),
+    tau(0.0), shear_rupture(0), shear_rupture_given(0), rotation_given(0), timestep_stop(1),
     coeff_source("pair_coeff"), coeffs(nullptr), kn_scale(nullptr), ratio(nullptr),
     tan_phi_i(nullptr), tan_phi_c(nullptr), rotation(0), maxrad(0.0), dt_critical(0.0),
     links(nullptr), candidates_built(-1), reverse_mode(REVERSE_FORCES), stiffness(nullptr)
@@ -155,6 +155,7 @@ void PairConcrete::settings(int narg, char **arg)
   rotation = 0;
   rotation_given = 0;
   shear_rupture_given = 0;
+  timestep_stop = 1;
   rate_kind = RATE_NONE;
   rate_tau = -1.0;
   rate_cohesion = 0;
@@ -184,6 +185,18 @@ void PairConcrete::settings(int narg, char **arg)
       else
         error->all(FLERR, "Pair style concrete: shear_rupture '{}' must be 'no' or 'yes'", val);
       shear_rupture_given = 1;
+      iarg += 2;
+    } else if (key == "timestep_check") {
+      if (iarg + 2 > narg)
+        utils::missing_cmd_args(FLERR, "pair_style concrete timestep_check", error);
+      const std::string val = arg[iarg + 1];
+      if (val == "error")
+        timestep_stop = 1;
+      else if (val == "warn")
+        timestep_stop = 0;
+      else
+        error->all(FLERR, "Pair style concrete: timestep_check '{}' must be 'error' or 'warn'",
+                   val);
       iarg += 2;
     } else if (key == "links") {
       if (iarg + 2 > narg) utils::missing_cmd_args(FLERR, "pair_style concrete links", error);
@@ -1135,11 +1148,12 @@ void PairConcrete::estimate_critical_timestep()
   memory->destroy(stiffness);
 
   // the same on every rank: stop before the links go
-  if (dt_critical > 0.0 && update->dt > DT_UNSTABLE * dt_critical * (1.0 + 1.0e-6))
+  if (timestep_stop && dt_critical > 0.0 && update->dt > DT_UNSTABLE * dt_critical * (1.0 + 1.0e-6))
     error->all(FLERR,
                "Pair style concrete: time step {:.6g} is {:.3g} times the critical time step "
                "estimate {:.6g}: the run is unstable and its links would break within tens of "
-               "steps; reduce the time step to at most {} of the estimate",
+               "steps; reduce the time step to at most {} of the estimate (or give "
+               "'timestep_check warn' where every element of the links is driven)",
                update->dt, update->dt / dt_critical, dt_critical, DT_FRACTION);
   if (comm->me == 0 && dt_critical > 0.0) {
     const double dt = update->dt;
@@ -1314,6 +1328,7 @@ void PairConcrete::write_restart_settings(FILE *fp)
   fwrite(&rate_tau, sizeof(double), 1, fp);
   fwrite(&rate_cohesion, sizeof(int), 1, fp);
   fwrite(&shear_rupture, sizeof(int), 1, fp);
+  fwrite(&timestep_stop, sizeof(int), 1, fp);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -1329,6 +1344,7 @@ void PairConcrete::read_restart_settings(FILE *fp)
     utils::sfread(FLERR, &rate_tau, sizeof(double), 1, fp, nullptr, error);
     utils::sfread(FLERR, &rate_cohesion, sizeof(int), 1, fp, nullptr, error);
     utils::sfread(FLERR, &shear_rupture, sizeof(int), 1, fp, nullptr, error);
+    utils::sfread(FLERR, &timestep_stop, sizeof(int), 1, fp, nullptr, error);
   }
   MPI_Bcast(&gamma, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&links_setup, 1, MPI_INT, 0, world);
@@ -1338,6 +1354,7 @@ void PairConcrete::read_restart_settings(FILE *fp)
   MPI_Bcast(&rate_tau, 1, MPI_DOUBLE, 0, world);
   MPI_Bcast(&rate_cohesion, 1, MPI_INT, 0, world);
   MPI_Bcast(&shear_rupture, 1, MPI_INT, 0, world);
+  MPI_Bcast(&timestep_stop, 1, MPI_INT, 0, world);
   set_rate_law();
 }
 

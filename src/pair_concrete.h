@@ -84,6 +84,7 @@ class PairConcrete : public Pair {
   int shear_rupture;            // 1: a link whose shear force reaches its cap breaks
   int shear_rupture_given;      // 1: shear_rupture was on the pair_style line
   int rotation_given;           // 1: rotation was on the pair_style line
+  int timestep_stop;            // 1: a time step above the critical estimate is an error
   std::string coeff_source;     // the parameter file (or "pair_coeff") of the last pair_coeff
 
   Coeffs **coeffs;      // per type pair

@@ -10,8 +10,8 @@ as a Markdown table, a JSON file and the stress-strain figure.
         --variants shipped,paper,rot,rot-exp-cd-rc --jobs 2 --out study/spalling
 
 Variants are named in VARIANTS below; `--list` prints them. A variant runs again only when its
-curve files are missing (delete its folder to redo it). A missing file or an unknown variant:
-one line and exit status 2.
+tests have not finished in --out (delete its folder to redo it). A missing file or an unknown
+variant: one line and exit status 2.
 """
 
 import argparse
@@ -29,6 +29,7 @@ from concretedem.compression_study import (compression_metrics, criteria,  # noq
                                            initial_modulus, model_code_fracture_energy,
                                            tension_metrics)
 from concretedem.concrete_file import read_parameter_file  # noqa: E402
+from concretedem.errors import run_guarded  # noqa: E402
 from concretedem.uniaxial import (COEFFS, UNIAXIAL_STRESS, Specimen,  # noqa: E402
                                   read_curve, run_uniaxial)
 
@@ -158,7 +159,7 @@ def metrics_of(name, curves, args, base):
 
 
 def peer_row(compression, tension, args, base, name="YADE CPM"):
-    """The row of a peer run by tools/yade_cpm_uniaxial.py (curve columns: time, strain,
+    """The row of a peer run by tools/peers/yade_cpm_uniaxial.py (curve columns: time, strain,
     stress, lateral, damaged links, links with omega > 0.99, strain of the platens, links):
     the same criteria from the same gauges. Its "broken" are links with omega > 0.99 (CPM never
     deletes a link), its "damaged" every link with omega > 0."""
@@ -170,7 +171,7 @@ def peer_row(compression, tension, args, base, name="YADE CPM"):
     cm = compression_metrics(c[:, 1], c[:, 2], c[:, 3], c[:, 5], c[:, 4] - c[:, 5], links,
                              c[:, 6])
     crit = criteria(cm, tm, args.target_ratio, args.fc)
-    return {"name": name, "description": "YADE 2023.02a CPM, tools/yade_cpm_uniaxial.py",
+    return {"name": name, "description": "YADE 2023.02a CPM, tools/peers/yade_cpm_uniaxial.py",
             "T": float("nan"), "E": E, "ft": tm.ft, "ft/T": float("nan"), "fc": cm.fc,
             "fc/ft": cm.fc / tm.ft, "strain_peak": cm.strain_peak, "lateral": cm.lateral_ratio,
             "dilatancy": cm.dilatancy_onset, "broken": cm.broken, "damaged": cm.damaged,
@@ -233,57 +234,17 @@ def _read(path):
     return path.read_text() if path.is_file() else ""
 
 
-def main(argv=None):
-    p = argparse.ArgumentParser(description=__doc__,
-                                formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--data", help="specimen data file")
-    p.add_argument("--length", type=float, help="specimen height (m)")
-    p.add_argument("--radius", type=float, help="cylinder radius (m)")
-    p.add_argument("--potential", help="parameter file: E, nu, alpha, beta, chi, T, c, phi_i, "
-                   "phi_c, zeta of every variant (variants override some)")
-    p.add_argument("--gamma", type=float, default=1.5)
-    p.add_argument("--fc", type=float, default=42e6, help="target fc (Pa), for G_F's "
-                   "Model Code value and the stop of runs far above it")
-    p.add_argument("--target-ratio", type=float, default=10.5, help="target fc/ft")
-    p.add_argument("--strain-rate", type=float, default=0.5)
-    p.add_argument("--damping", type=float, default=0.7)
-    p.add_argument("--dt-fraction", type=float, default=0.6)
-    p.add_argument("--tension-strain", type=float, default=1.5e-3)
-    p.add_argument("--compression-strain", type=float, default=8e-3)
-    p.add_argument("--variants", default="shipped,paper")
-    p.add_argument("--jobs", type=int, default=1)
-    p.add_argument("--timeout", type=float, default=5400)
-    p.add_argument("--out", default="study")
-    p.add_argument("--list", action="store_true", help="list the variants and exit")
-    p.add_argument("--table-only", action="store_true",
-                   help="run nothing: the table, JSON and figure of the variants whose two tests "
-                   "have finished in --out (the others are left out and named)")
-    p.add_argument("--peer", nargs=2, metavar=("COMPRESSION", "TENSION"),
-                   help="curve files of tools/yade_cpm_uniaxial.py on the same specimen: a row "
-                   "for YADE's CPM, measured by the same criteria")
-    args = p.parse_args(argv)
-    if args.list:
-        for k, v in VARIANTS.items():
-            print(f"{k:22s} {v[0]}")
-        return 0
+def run(args):
     names = [n for n in args.variants.split(",") if n]
     unknown = [n for n in names if n not in VARIANTS]
     if unknown:
-        print(f"compression_study.py: unknown variant(s) {', '.join(unknown)} "
-              f"(--list shows them)", file=sys.stderr)
-        return 2
-    for need in ("data", "length", "radius", "potential"):
-        if getattr(args, need) is None:
-            print(f"compression_study.py: --{need} is required", file=sys.stderr)
-            return 2
-    try:
-        base = read_parameter_file(args.potential)
-    except (OSError, ValueError) as e:
-        print(f"compression_study.py: {e}", file=sys.stderr)
-        return 2
+        raise ValueError(f"unknown variant(s) {', '.join(unknown)} (--list shows them)")
+    base = read_parameter_file(args.potential)
     if not Path(args.data).is_file():
-        print(f"compression_study.py: no specimen file {args.data}", file=sys.stderr)
-        return 2
+        raise FileNotFoundError(2, "No such file or directory", args.data)
+    for f in args.peer or ():
+        if not Path(f).is_file():
+            raise FileNotFoundError(2, "No such file or directory", f)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     if args.table_only:
@@ -307,6 +268,50 @@ def main(argv=None):
     figure(results, out / "study_curves.png", args.fc)
     print(text)
     return 0
+
+
+def main(argv=None):
+    if argv is None:
+        argv = sys.argv[1:]
+    if "--list" in argv:
+        for k, v in VARIANTS.items():
+            print(f"{k:22s} {v[0]}")
+        return 0
+    p = argparse.ArgumentParser(description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--data", required=True, help="specimen data file (atom_style sphere)")
+    p.add_argument("--length", type=float, required=True, help="specimen height along z (m)")
+    p.add_argument("--radius", type=float, required=True, help="cylinder radius about z (m)")
+    p.add_argument("--potential", required=True,
+                   help="parameter file: E, nu, alpha, beta, chi, T, c, phi_i, phi_c, zeta of "
+                   "every variant (a variant overrides what its row names)")
+    p.add_argument("--gamma", type=float, default=1.5, help="interaction range (default 1.5)")
+    p.add_argument("--fc", type=float, default=42e6, help="target fc (Pa), for the Model "
+                   "Code's G_F and to stop runs far above it (default 42e6)")
+    p.add_argument("--target-ratio", type=float, default=10.5,
+                   help="target fc/ft of the criteria (default 10.5)")
+    p.add_argument("--strain-rate", type=float, default=0.5, help="loading rate (1/s, 0.5)")
+    p.add_argument("--damping", type=float, default=0.7, help="local damping (0.7)")
+    p.add_argument("--dt-fraction", type=float, default=0.6,
+                   help="time step over the critical estimate (0.6)")
+    p.add_argument("--tension-strain", type=float, default=1.5e-3,
+                   help="largest strain of the tension tests (1.5e-3)")
+    p.add_argument("--compression-strain", type=float, default=8e-3,
+                   help="largest strain of the compression tests (8e-3)")
+    p.add_argument("--variants", default="shipped,paper",
+                   help="comma-separated variant names (--list shows them)")
+    p.add_argument("--jobs", type=int, default=1, help="variants run at once (1)")
+    p.add_argument("--timeout", type=float, default=5400, help="time limit of one test (s)")
+    p.add_argument("--out", default="study", help="folder of the runs and results (study)")
+    p.add_argument("--list", action="store_true", help="list the variants and exit")
+    p.add_argument("--table-only", action="store_true",
+                   help="run nothing: the table, JSON and figure of the variants whose two tests "
+                   "have finished in --out (the others are left out and named)")
+    p.add_argument("--peer", nargs=2, metavar=("COMPRESSION", "TENSION"),
+                   help="curve files of tools/peers/yade_cpm_uniaxial.py on the same specimen: "
+                   "a row for YADE's CPM, measured by the same criteria")
+    args = p.parse_args(argv)
+    return run_guarded(run, args, prog="compression_study.py")
 
 
 if __name__ == "__main__":

@@ -162,7 +162,8 @@ set atom 2 diameter 1.6e-3
 set atom * density 2500
 group a id 1
 group b id 2
-pair_style concrete gamma 1.5
+# element b is held: the pair is no oscillator, the bar coupling is what is tested
+pair_style concrete gamma 1.5 timestep_check warn
 pair_coeff * * E 30e9 nu 0.2 alpha 3 beta 2 chi 1 T 2.8e6 c 10e6 phi_i 30 phi_c 20 zeta 2
 neighbor 0.5e-3 bin
 timestep ${dt}

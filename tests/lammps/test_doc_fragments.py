@@ -118,6 +118,9 @@ SUBSTITUTE = {
         {"/path/to/concreteplugin.so": PLUGIN},
     ("doc/pair_concrete.md", "pair_style concrete gamma 1.5"):
         {"../../potentials/illustrative.concrete": str(POTENTIAL)},
+    ("doc/fix_platen.md", "fix bot bot platen axis z velocity table v.table"):
+        {"../../potentials/compression-60.concrete": str(ROOT / "potentials" /
+                                                         "compression-60.concrete")},
     ("doc/howto.md", "# in.mine: uniaxial compression of mine.data in uniaxial stress"):
         {"index potentials/": f"index {ROOT / 'potentials'}/"},
 }

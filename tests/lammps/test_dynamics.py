@@ -57,7 +57,8 @@ def test_the_estimate_is_the_stability_limit_of_a_pair(tmp_path, fraction, stabl
     # the link elastic
     dt = fraction * pair_dt_critical()
     v0 = 1e-3
-    deck = PAIR + f"""
+    # timestep_check warn: above the estimate the run is meant to go on and diverge
+    deck = PAIR.replace("gamma 1.5\n", "gamma 1.5 timestep_check warn\n") + f"""
 timestep {dt}
 group two id 2
 velocity two set {v0} 0 0 units box
@@ -141,8 +142,9 @@ def hentz_dif(edot, delta=1.0 / 38.0, edot_s=5e-6, edot_t=1.0):
 
 # the paper's instantaneous rate (tau 0): the strength follows V / D step by step; the filtered
 # rate is tested in test_rate_filter.py
+# both elements are driven (fix move), so a time step above the estimate is harmless there
 PULL = PAIR.replace("pair_style concrete gamma 1.5",
-                    "pair_style concrete gamma 1.5 rate hentz tau 0") + """
+                    "pair_style concrete gamma 1.5 rate hentz tau 0 timestep_check warn") + """
 timestep ${dt}
 group two id 2
 fix mv two move linear ${v} 0 0

@@ -801,10 +801,12 @@ def test_bad_table_names_file_and_line(tmp_path, text, column, message):
 
 
 @pytest.mark.parametrize("args, message", [
+    ("0.2 torque maybe", "Expected boolean parameter instead of 'maybe'"),
+    ("0.2 spin yes", "Fix damping/local: unknown keyword 'spin' (expected 'torque')"),
     ("1.0", "Fix damping/local: lambda = 1 must lie in [0, 1)"),
     ("-0.1", "Fix damping/local: lambda = -0.1 must lie in [0, 1)"),
-    ("", "Fix damping/local expects one argument"),
-    ("0.2 0.3", "Fix damping/local expects one argument"),
+    ("", "Fix damping/local expects the damping coefficient"),
+    ("0.2 0.3", "Fix damping/local expects the damping coefficient"),
     ("strong", "strong"),
 ])
 def test_bad_damping_input_is_named(tmp_path, args, message):

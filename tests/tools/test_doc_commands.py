@@ -28,6 +28,13 @@ TEXT_BLOCKS = {
         "formulas of the face forces and velocities",
     ("examples/python/README.md", "T (MPa)   peak stress (MPa)   peak / T   broken links"):
         "output of sweep.py (its numbers are checked by tests/lammps/test_python.py)",
+    ("doc/fix_platen.md", "k_n = 2 Kn = E pi R (alpha + r) / (beta + chi r),      k_t = r k_n"):
+        "formula of the face's stiffness (tests/unit/test_wall_contact.cpp checks it)",
+    ("doc/shpb_signals.md", "shpb signals: warning: the record ends at T_END s, within the "
+     "dispersion window of the"):
+        "the text of a warning (tests/tools/test_shpb_signals.py checks it)",
+    ("doc/compression.md", "mkdir -p study/cpm && cd study/cpm"):
+        "YADE's runs of the peer row: minutes of a core each, with Debian's yade",
 }
 PYTHON_BLOCKS = {
     ("doc/tools.md", '"""One-line summary shown by `cdem --help`.'):

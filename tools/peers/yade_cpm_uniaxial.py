@@ -5,7 +5,7 @@
 # strain of the surface band in the middle half), on the same LAMMPS data file.
 #
 #   CPM_MODE=compression CPM_DATA=examples/specimens/spalling.data CPM_OUT=cpm_c.curve \
-#     yade -n -j1 -x tools/yade_cpm_uniaxial.py
+#     yade -n -j1 -x tools/peers/yade_cpm_uniaxial.py
 #
 # Environment: CPM_MODE (compression | tension), CPM_DATA, CPM_OUT, CPM_RATE (1/s, 0.5),
 # CPM_MAX_STRAIN (8e-3 compression, 1.5e-3 tension), CPM_STOP (stop once the stress falls
