@@ -165,6 +165,16 @@ struct NormalLaw {
     return 1.0 - envelope(st.u_max, st.strength / Kn, st.strength) / st.strength;
   }
 
+  // Secant damage D_s = 1 - N_env(u_max) / (Kn u_max), the loss of the secant stiffness (YADE
+  // CPM's omega): 0 at onset, 1 at rupture, and above D in between (at 2 u_e with a slowly
+  // falling envelope it is already about 1/2)
+  double secant_damage(const LinkNormalState &st, double Kn) const
+  {
+    if (st.broken) return 1.0;
+    if (!st.softening || st.strength <= 0.0 || st.u_max <= 0.0) return 0.0;
+    return 1.0 - envelope(st.u_max, st.strength / Kn, st.strength) / (Kn * st.u_max);
+  }
+
   // Energy dissipated by a link whose largest extension after onset is u_max (strength TS fixed
   // at onset): the area under the envelope up to u_max less the elastic energy that the secant
   // to the origin still holds, 0.5 N_env u_max; once broken, the whole area to u_r.
@@ -308,6 +318,7 @@ struct ShearCap {
   double tan_phi = 0.0;
   bool damage_coupled = false;
   double sigma_sat = 0.0;
+  bool secant = false;    // the damage that lowers c is the secant damage (NormalLaw)
 
   double cap(double c, double surface, double N, double D) const
   {

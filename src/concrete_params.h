@@ -27,7 +27,7 @@ struct ParameterError : std::runtime_error {
 
 // How a keyword's value is written: a number, yes|no (1|0), or a softening shape
 // (linear|exponential: 0|1).
-enum class ParameterKind { NUMBER, YES_NO, SOFTENING };
+enum class ParameterKind { NUMBER, YES_NO, SOFTENING, COHESION_DAMAGE };
 
 // A keyword of a material. The first ten are the paper's coefficients and must be given; the
 // options of the link law beyond the paper default to the paper's model; the conditions of a
@@ -82,7 +82,7 @@ inline const std::array<ParameterKeyword, NPARAMETERS> &parameter_table()
       {"phi_c", true, 0.0, K::NUMBER},
       {"zeta", true, 0.0, K::NUMBER},
       {"softening", false, 0.0, K::SOFTENING},
-      {"cohesion_damage", false, 0.0, K::YES_NO},
+      {"cohesion_damage", false, 0.0, K::COHESION_DAMAGE},
       {"reclose", false, 0.0, K::YES_NO},
       {"sigma_sat", false, 0.0, K::NUMBER},
       {"knee_force", false, 0.25, K::NUMBER},
@@ -134,6 +134,11 @@ inline double parse_value(ParameterKind kind, const std::string &token, const st
       if (token == "yes") return 1.0;
       if (token == "no") return 0.0;
       throw ParameterError(where + ": '" + token + "' must be 'yes' or 'no'");
+    case ParameterKind::COHESION_DAMAGE:
+      if (token == "no") return 0.0;
+      if (token == "yes") return 1.0;
+      if (token == "secant") return 2.0;
+      throw ParameterError(where + ": '" + token + "' must be 'no', 'yes' or 'secant'");
     case ParameterKind::SOFTENING:
       if (token == "linear") return 0.0;
       if (token == "exponential") return 1.0;

@@ -583,7 +583,7 @@ double PairConcrete::init_one(int i, int j)
       ? Softening::BILINEAR
       : (c.softening > 0.5 ? Softening::EXPONENTIAL : Softening::LINEAR);
   const NormalLaw nl{shape, c.zeta, c.knee_force, c.knee_zeta};
-  const ShearCap sc{tan_phi_i[i][j], c.cohesion_damage > 0.5, c.sigma_sat};
+  const ShearCap sc{tan_phi_i[i][j], c.cohesion_damage > 0.5, c.sigma_sat, c.cohesion_damage > 1.5};
   for (const std::size_t m :
        {static_cast<std::size_t>(i) * ntypes1 + j, static_cast<std::size_t>(j) * ntypes1 + i}) {
     normal_law[m] = nl;
@@ -841,7 +841,8 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           const ShearCap &shear = shear_cap[law];
           double cap;
           if (st.softening && shear.damage_coupled)
-            cap = shear.cap(cohesion, S, N, normal.damage(st, Kn));
+            cap = shear.cap(cohesion, S, N,
+                            shear.secant ? normal.secant_damage(st, Kn) : normal.damage(st, Kn));
           else if (shear.sigma_sat > 0.0 &&
                    (N > 0.0 || dot(trial, trial) >= cohesion * S * cohesion * S))
             cap = shear.cap(cohesion, S, N, 0.0);

@@ -95,6 +95,16 @@ VARIANTS = {
                         "c (1 - D), re-closing", dict(rotation="yes"), "softening bilinear "
                         "knee_force 0.25 knee_zeta 4 cohesion_damage yes reclose yes",
                         {"zeta": 30}),
+    "rot-exp30-cds-rc": ("free rotations, exponential zeta 30, c (1 - D_s) with the secant "
+                         "damage, re-closing (YADE CPM's ingredients)", dict(rotation="yes"),
+                         "softening exponential cohesion_damage secant reclose yes",
+                         {"zeta": 30}),
+    "rot-exp10-cds-rc": ("free rotations, exponential zeta 10, c (1 - D_s), re-closing",
+                         dict(rotation="yes"), "softening exponential cohesion_damage secant "
+                         "reclose yes", {"zeta": 10}),
+    "rot-z30-cds-rc": ("free rotations, linear zeta 30, c (1 - D_s), re-closing",
+                       dict(rotation="yes"), "cohesion_damage secant reclose yes",
+                       {"zeta": 30}),
     "bl-rc": ("rotations inhibited, bilinear (0.2 T S at 2 u_e, zero at 31 u_e), re-closing", {},
               "softening bilinear knee_force 0.2 knee_zeta 1 reclose yes", {"zeta": 30}),
 }

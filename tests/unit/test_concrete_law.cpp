@@ -386,3 +386,22 @@ TEST(BilinearSoftening, KneeThenTailToRupture)
     EXPECT_NEAR(law.dissipation(x * u_e, Kn, TS), dissipated_by_quadrature(law, Kn, TS, x * u_e),
                 1e-4 * TS * u_e);
 }
+
+TEST(SecantDamage, LossOfTheSecantStiffness)
+{
+  const double Kn = 2.0e8, TS = 1.0e3, u_e = TS / Kn;
+  const NormalLaw law{Softening::EXPONENTIAL, 30.0};
+  LinkNormalState st;
+  law.force(0.5 * u_e, Kn, TS, st);
+  EXPECT_EQ(law.secant_damage(st, Kn), 0.0);
+  law.force(u_e, Kn, TS, st);
+  EXPECT_NEAR(law.secant_damage(st, Kn), 0.0, 1e-12);
+  // at 2 u_e: N_env = T S exp(-1/30), secant Kn u_max = 2 T S: D_s = 1 - exp(-1/30) / 2
+  law.force(2.0 * u_e, Kn, TS, st);
+  EXPECT_NEAR(law.secant_damage(st, Kn), 1.0 - 0.5 * std::exp(-1.0 / 30.0), 1e-12);
+  EXPECT_NEAR(law.damage(st, Kn), 1.0 - std::exp(-1.0 / 30.0), 1e-12);
+  // the cap with the secant damage: c S (1 - D_s) + Fn tan(phi)
+  const ShearCap cap{0.8, true, 0.0, true};
+  const double Ds = law.secant_damage(st, Kn);
+  EXPECT_NEAR(cap.cap(1e6, 1e-5, -10.0, Ds), 10.0 * (1.0 - Ds) + 8.0, 1e-9);
+}

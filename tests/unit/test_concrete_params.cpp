@@ -113,3 +113,12 @@ TEST(ParameterFile, BadWordsNameTheKeywordAndLine)
   EXPECT_NE(e2.find("value of 'reclose'"), std::string::npos) << e2;
   EXPECT_NE(e2.find("'yes' or 'no'"), std::string::npos) << e2;
 }
+
+TEST(ParameterFile, CohesionDamageTakesSecant)
+{
+  const auto p = read_parameter_file(
+      write_file("secant.concrete", std::string(GOOD) + "cohesion_damage secant\n"));
+  EXPECT_EQ(p.value[P_COHESION_DAMAGE], 2.0);
+  const std::string e = error_of(std::string(GOOD) + "cohesion_damage maybe\n");
+  EXPECT_NE(e.find("'no', 'yes' or 'secant'"), std::string::npos) << e;
+}

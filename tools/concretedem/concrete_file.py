@@ -12,7 +12,8 @@ from pathlib import Path
 KEYWORDS = ("E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c", "zeta")
 # options of the link law (pair_coeff keywords; absent: the paper's model) and their words
 LAW_OPTIONS = {"softening": ("linear", "exponential", "bilinear"),
-               "cohesion_damage": ("yes", "no"), "reclose": ("yes", "no"), "sigma_sat": None,
+               "cohesion_damage": ("yes", "no", "secant"), "reclose": ("yes", "no"),
+               "sigma_sat": None,
                "knee_force": None, "knee_zeta": None}
 # conditions of the calibration, checked by the pair style
 CONDITIONS = {"gamma": None, "shear_rupture": ("yes", "no"), "rotation": ("yes", "no"),
