@@ -26,12 +26,16 @@ import numpy as np  # noqa: E402
 
 from concretedem.calibration import run_parallel  # noqa: E402
 from concretedem.compression_study import (compression_metrics, criteria,  # noqa: E402
-                                           initial_modulus, model_code_fracture_energy,
+                                           model_code_fracture_energy, modulus_between,
                                            tension_metrics)
 from concretedem.concrete_file import read_parameter_file  # noqa: E402
 from concretedem.errors import run_guarded  # noqa: E402
 from concretedem.uniaxial import (COEFFS, UNIAXIAL_STRESS, Specimen,  # noqa: E402
                                   read_curve, run_uniaxial)
+
+# the strains of the compression test whose slope is E: after the loading ramp (2e-4), below
+# the strains where links start to soften
+ELASTIC_WINDOW = (2.5e-4, 5e-4)
 
 # name -> (description, pair style options, pair_coeff law keywords, coefficient overrides)
 VARIANTS = {
@@ -153,7 +157,7 @@ def run_variant(name, args, base):
 
 def metrics_of(name, curves, args, base):
     t, c = curves["tension"], curves["compression"]
-    E = initial_modulus(t.strain, t.stress)
+    E = modulus_between(c.strain, c.stress, *ELASTIC_WINDOW)
     tm = tension_metrics(t.strain, t.stress, t.strain_platens, args.length, E)
     cm = compression_metrics(c.strain, c.stress, c.lateral, c.broken, c.softening, c.links,
                              c.strain_platens)
@@ -176,7 +180,7 @@ def peer_row(compression, tension, args, base, name="YADE CPM"):
     c = np.loadtxt(compression, comments="#", ndmin=2)
     t = np.loadtxt(tension, comments="#", ndmin=2)
     links = float(c[0, 7])
-    E = initial_modulus(t[:, 1], t[:, 2])
+    E = modulus_between(c[:, 1], c[:, 2], *ELASTIC_WINDOW)
     tm = tension_metrics(t[:, 1], t[:, 2], t[:, 6], args.length, E)
     cm = compression_metrics(c[:, 1], c[:, 2], c[:, 3], c[:, 5], c[:, 4] - c[:, 5], links,
                              c[:, 6])
@@ -217,7 +221,7 @@ def table(rows, gf_mc):
     return "\n".join(lines)
 
 
-def figure(results, path, fc_target):
+def figure(results, path, fc_target, peer=None):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -227,6 +231,12 @@ def figure(results, path, fc_target):
         line, = ax_c.plot(1e3 * c.strain, c.stress / 1e6, label=name)
         ax_c.plot(-1e3 * c.lateral, c.stress / 1e6, color=line.get_color(), ls="--", lw=0.8)
         ax_t.plot(1e3 * t.strain_platens, t.stress / 1e6, color=line.get_color(), label=name)
+    if peer:
+        c = np.loadtxt(peer[0], comments="#", ndmin=2)
+        t = np.loadtxt(peer[1], comments="#", ndmin=2)
+        ax_c.plot(1e3 * c[:, 1], c[:, 2] / 1e6, color="k", label="YADE CPM")
+        ax_c.plot(-1e3 * c[:, 3], c[:, 2] / 1e6, color="k", ls="--", lw=0.8)
+        ax_t.plot(1e3 * t[:, 6], t[:, 2] / 1e6, color="k", label="YADE CPM")
     ax_c.axhline(fc_target / 1e6, color="0.6", lw=0.8, ls=":")
     ax_c.set_xlabel("strain (1e-3): axial (solid), lateral (dashed, negative)")
     ax_c.set_ylabel("compressive stress (MPa)")
@@ -275,7 +285,9 @@ def run(args):
     text = table(rows, gf_mc)
     (out / "study.md").write_text(text + "\n")
     (out / "study.json").write_text(json.dumps(rows, indent=1, default=str))
-    figure(results, out / "study_curves.png", args.fc)
+    drawn = args.figure_variants.split(",") if args.figure_variants else names
+    figure({n: results[n] for n in drawn if n in results}, out / "study_curves.png", args.fc,
+           args.peer)
     print(text)
     return 0
 
@@ -317,6 +329,8 @@ def main(argv=None):
     p.add_argument("--table-only", action="store_true",
                    help="run nothing: the table, JSON and figure of the variants whose two tests "
                    "have finished in --out (the others are left out and named)")
+    p.add_argument("--figure-variants", default="",
+                   help="comma-separated variants drawn in study_curves.png (default: all)")
     p.add_argument("--peer", nargs=2, metavar=("COMPRESSION", "TENSION"),
                    help="curve files of tools/peers/yade_cpm_uniaxial.py on the same specimen: "
                    "a row for YADE's CPM, measured by the same criteria")

@@ -80,7 +80,18 @@ def test_malformed_parameter_file_names_file_and_line(tmp_path):
                                             .parents[2] / "potentials").glob("*.concrete")),
                          ids=lambda p: p.name)
 def test_every_shipped_parameter_file_is_accepted_by_lammps(tmp_path, potfile):
-    assert "created 1 links" in run_deck(deck(coeff=str(potfile)), tmp_path)
+    # at the gamma the file states (a file without it: 1.5)
+    import re
+    stated = re.search(r"^gamma\s+(\S+)", potfile.read_text(), re.M)
+    style = f"concrete gamma {stated.group(1) if stated else 1.5}"
+    assert "created 1 links" in run_deck(deck(style=style, coeff=str(potfile)), tmp_path)
+
+
+def test_a_shipped_file_at_another_gamma_stops_the_run(tmp_path):
+    potfile = ROOT / "potentials" / "spalling-42-gamma1.1.concrete"
+    with pytest.raises(LammpsError) as err:
+        run_deck(deck(coeff=str(potfile)), tmp_path)
+    assert "was calibrated with gamma 1.1, but the pair style has gamma 1.5" in err.value.log
 
 
 def test_rate_law_options_in_any_order(tmp_path):

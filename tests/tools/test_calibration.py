@@ -56,12 +56,18 @@ def test_bisection_finds_the_target_and_reports_an_unreachable_one():
 def test_parameter_files_read_like_lammps_reads_them(tmp_path):
     from pathlib import Path
 
-    from concretedem.concrete_file import read_parameter_file
+    from concretedem.concrete_file import read_header, read_parameter_file
     root = Path(__file__).resolve().parents[2]
+    coefficients = {"E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c", "zeta"}
+    conditions = {"gamma", "shear_rupture", "rotation", "links_per_element"}
     for path in sorted((root / "potentials").glob("*.concrete")):
         values = read_parameter_file(path)
-        assert set(values) == {"E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c",
-                               "zeta"}
+        if path.name == "illustrative.concrete":
+            assert set(values) == coefficients
+        else:    # the calibrated files state the conditions of their calibration
+            assert set(values) == coefficients | conditions, path.name
+            assert values["gamma"] == read_header(path)["gamma"]
+            assert values["shear_rupture"] == read_header(path)["shear_rupture"]
     values = read_parameter_file(root / "potentials" / "illustrative.concrete")
     assert values["E"] == 30e9 and values["phi_c"] == 20.0
     bad = tmp_path / "bad.concrete"

@@ -101,3 +101,13 @@ def test_initial_modulus_is_the_slope_before_the_peak():
     assert 2 * fc / eps0 * (1 - x2) < E < 2 * fc / eps0 * (1 - x1)
     line = 30e9 * eps[:100]
     assert initial_modulus(eps[:100], line) == pytest.approx(30e9, rel=1e-9)
+
+
+def test_modulus_between_two_strains():
+    from concretedem.compression_study import modulus_between
+    fc, eps0, nu, a, eps, stress, lateral, broken = parabola_curve()
+    # chord of fc (2x - x^2) between x1 and x2: fc (2 - x1 - x2) / eps0
+    e1, e2 = 0.2 * eps0, 0.3 * eps0
+    assert modulus_between(eps, stress, e1, e2) == pytest.approx(fc * 1.5 / eps0, rel=2e-3)
+    with pytest.raises(ValueError):
+        modulus_between(eps, stress, 5 * eps0, 6 * eps0)

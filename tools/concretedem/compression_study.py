@@ -82,13 +82,27 @@ class TensionMetrics:
 
 def initial_modulus(strain, stress, lo=0.1, hi=0.4):
     """The slope of stress against strain between lo and hi times the peak stress, before the
-    peak (a least-squares line): the test's elastic modulus."""
+    peak (a least-squares line): the test's elastic modulus. A record with fewer than three
+    points there is fitted on its points below 0.6 of the peak."""
     strain, stress = np.asarray(strain, float), np.asarray(stress, float)
     k = int(np.argmax(stress))
     peak = stress[k]
     keep = (stress[:k + 1] >= lo * peak) & (stress[:k + 1] <= hi * peak)
+    if keep.sum() < 3:    # a coarse record: the points up to 0.6 of the peak
+        keep = (stress[:k + 1] > 0.0) & (stress[:k + 1] <= 0.6 * peak)
     if keep.sum() < 3:
-        raise ValueError("initial_modulus: fewer than 3 points between the bounds")
+        raise ValueError("initial_modulus: fewer than 3 points before 0.6 of the peak")
+    return float(np.polyfit(strain[:k + 1][keep], stress[:k + 1][keep], 1)[0])
+
+
+def modulus_between(strain, stress, e1, e2):
+    """The slope of stress against strain for strains between e1 and e2 before the peak (a
+    least-squares line): the elastic modulus from a window of the loading branch."""
+    strain, stress = np.asarray(strain, float), np.asarray(stress, float)
+    k = int(np.argmax(stress))
+    keep = (strain[:k + 1] >= e1) & (strain[:k + 1] <= e2)
+    if keep.sum() < 3:
+        raise ValueError(f"modulus_between: fewer than 3 points between strains {e1} and {e2}")
     return float(np.polyfit(strain[:k + 1][keep], stress[:k + 1][keep], 1)[0])
 
 
