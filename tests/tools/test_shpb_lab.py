@@ -455,3 +455,35 @@ def test_loading_window_ends_after_the_pulse_and_its_rise():
     run.info.update(rise=40e-6, gauge=0.5)
     run.curves = {"t": np.array([0.0, 150e-6])}
     assert shpb_lab.loading_window(run)[1] == pytest.approx(150e-6 - 0.5 / c_b, rel=1e-12)
+
+
+def test_dif_figure_spans_the_data_draws_ceb_within_its_validity_and_a_band(run_dir, tmp_path):
+    """The DIF plot's axes over the data's range, the CEB curve only over
+    its validity (30e-6 to 300 1/s), an optional band of experimental DIFs from a file."""
+    from concretedem.commands import shpb as command
+    folder, _ = run_dir
+    run = shpb_lab.load_run(folder / "ms9x_inertia")
+    rows = [dict(shpb_lab.results_row(run, 50e6, None), plateau_rate=700.0, dif=3.1),
+            dict(shpb_lab.results_row(run, 50e6, None), plateau_rate=350.0, dif=2.2)]
+    band_file = tmp_path / "band.csv"
+    band_file.write_text("rate,low,high\n100,1.2,1.6\n1000,2.0,3.5\n")
+    band = shpb_lab.read_dif_band(band_file)
+    fig, ax = command.dif_axes([run, run], rows, 50e6, "measured", band)
+    x_lo, x_hi = ax.get_xlim()
+    y_lo, y_hi = ax.get_ylim()
+    assert x_lo == pytest.approx(100 / 3) and x_hi == pytest.approx(3000)
+    assert y_lo == pytest.approx(0.8) and y_hi == pytest.approx(1.15 * 3.5)
+    (ceb,) = [ln for ln in ax.lines if ln.get_label().startswith("CEB-FIP 1990")]
+    x = ceb.get_xdata()
+    assert x.min() == pytest.approx(100 / 3) and x.max() == pytest.approx(300.0)
+    assert any(c.get_label() == "experimental DIFs" for c in ax.collections)
+    import matplotlib.pyplot as plt
+    plt.close(fig)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("100 1.2 1.6\n50 1 2\n")
+    with pytest.raises(ValueError, match="bad.csv:2"):
+        shpb_lab.read_dif_band(bad)
+    proc = cdem("shpb", "ms9x_inertia", "--prefix", "band", "--dif-band", str(band_file),
+                cwd=folder)
+    assert proc.returncode == 0, proc.stderr
+    assert (folder / "band_dif.png").is_file()

@@ -245,6 +245,52 @@ def read_curve(path):
     return np.array(strain), np.array(stress)
 
 
+# the strain rates over which the CEB-FIP Model Code 1990 gives its compressive DIF
+CEB_VALIDITY = (30e-6, 300.0)
+
+
+def read_dif_band(path):
+    """Experimental DIFs as a band: rows 'strain_rate dif_low dif_high' (1/s, -), separated by
+    commas or blanks, in increasing rate; '#' comments, a first line that is not numbers is a
+    header. Returns (rate, low, high); errors name file:line."""
+    rows = []
+    for lineno, line in enumerate(Path(path).read_text().splitlines(), 1):
+        words = line.split("#", 1)[0].replace(",", " ").split()
+        if not words:
+            continue
+        try:
+            values = [float(w) for w in words]
+        except ValueError:
+            if not rows and lineno == 1:
+                continue    # a header line
+            raise InputError(f"{path}:{lineno}: '{line.strip()}' is not "
+                             "'strain_rate dif_low dif_high'")
+        if len(values) != 3 or not all(np.isfinite(values)) or values[0] <= 0 \
+                or values[1] > values[2]:
+            raise InputError(f"{path}:{lineno}: expected a rate > 0 and dif_low <= dif_high")
+        if rows and values[0] <= rows[-1][0]:
+            raise InputError(f"{path}:{lineno}: the strain rates must increase")
+        rows.append(values)
+    if len(rows) < 2:
+        raise InputError(f"{path}: fewer than two rows of strain_rate, dif_low, dif_high")
+    a = np.array(rows)
+    return a[:, 0], a[:, 1], a[:, 2]
+
+
+def dif_axes_limits(rates, difs, band=None):
+    """((x_lo, x_hi), (y_lo, y_hi)) of a DIF plot over the data: rates within a factor 3 on a
+    log axis, DIFs from 0.8 (below 1, the static line) to 15 % above the largest, the band's
+    too when given."""
+    rates = np.asarray(rates, float)
+    difs = np.asarray(difs, float)
+    lo, hi = rates.min(), rates.max()
+    top = difs.max()
+    if band is not None:
+        lo, hi = min(lo, band[0].min()), max(hi, band[0].max())
+        top = max(top, band[2].max())
+    return (lo / 3.0, hi * 3.0), (min(0.8, difs.min() * 0.9), 1.15 * top)
+
+
 def static_strength(potential, which="measured"):
     """(fc in Pa, where from) of a parameter file's header: the fc measured on the assembly
     (which = 'measured', falling back to the target) or the target fc ('target')."""

@@ -55,6 +55,10 @@ def register(subparsers):
                    help="experimental stress-strain curves to draw beside the runs: rows "
                         "'strain stress' (MPa), comma- or blank-separated, '#' comments "
                         "(default: none)")
+    p.add_argument("--dif-band", metavar="FILE",
+                   help="experimental DIFs drawn as a band in the DIF figure: rows "
+                        "'strain_rate dif_low dif_high', comma- or blank-separated, '#' "
+                        "comments (default: none)")
     p.add_argument("--signals", nargs="+", metavar="RUN=FILE",
                    help="compare the face forces and velocities of FILE (cdem signals on the "
                         "gauge record of RUN, PREFIX.signals.txt) with those the run's fixes "
@@ -115,7 +119,8 @@ def run(args):
                stress_strain_figure(runs, f"{out}_stress_strain.png", fc, args.reference,
                                     experiments),
                history_figure(runs, f"{out}_history.png"),
-               dif_figure(runs, rows, fc, fc_source, f"{out}_dif.png"),
+               dif_figure(runs, rows, fc, fc_source, f"{out}_dif.png",
+                          shpb_lab.read_dif_band(args.dif_band) if args.dif_band else None),
                links_figure(runs, f"{out}_links.png")]
     if args.signals:
         written.append(signals_table(args.signals, runs, f"{out}_signals.csv"))
@@ -266,25 +271,43 @@ def history_figure(runs, path):
     return figures.save(fig, path)
 
 
-def dif_figure(runs, rows, fc, fc_source, path):
+def dif_figure(runs, rows, fc, fc_source, path, band=None):
+    fig, _ = dif_axes(runs, rows, fc, fc_source, band)
+    return figures.save(fig, path)
+
+
+def dif_axes(runs, rows, fc, fc_source, band=None):
+    """The DIF figure (fig, ax): the runs' DIFs at their plateau rates, the CEB-FIP curve over
+    its validity within the axes, an experimental band; axes over the data."""
     plt = figures.pyplot()
     fig, ax = plt.subplots(figsize=(6, 4.2))
-    edot = np.logspace(-5, 3.3, 400)
-    ax.plot(edot, shpb_lab.ceb_compression_dif(edot, fc), "k-", lw=1.0,
-            label=f"CEB-FIP 1990, compression (fcs = {fc / 1e6:.3g} MPa)")
+    (x_lo, x_hi), (y_lo, y_hi) = shpb_lab.dif_axes_limits(
+        [row["plateau_rate"] for row in rows], [row["dif"] for row in rows], band)
+    # the Model Code's curve only where it is defined, and within the axes
+    lo, hi = max(x_lo, shpb_lab.CEB_VALIDITY[0]), min(x_hi, shpb_lab.CEB_VALIDITY[1])
+    if lo < hi:
+        edot = np.logspace(np.log10(lo), np.log10(hi), 200)
+        ax.plot(edot, shpb_lab.ceb_compression_dif(edot, fc), "k-", lw=1.0,
+                label=f"CEB-FIP 1990, compression (fcs = {fc / 1e6:.3g} MPa), "
+                      f"up to {shpb_lab.CEB_VALIDITY[1]:g} 1/s")
+    if band is not None:
+        ax.fill_between(band[0], band[1], band[2], color="tab:orange", alpha=0.25, lw=0,
+                        label="experimental DIFs")
     markers = {"inertia": "o", "rate": "s"}
     for r, row in zip(runs, rows):
         ax.plot(row["plateau_rate"], row["dif"], markers.get(row["model"], "^"), ms=6,
                 label=f"{label(r)}: {row['peak']:.4g} MPa")
     ax.axhline(1.0, color="0.6", lw=0.8)
     ax.set_xscale("log")
+    ax.set_xlim(x_lo, x_hi)
+    ax.set_ylim(y_lo, y_hi)
     ax.set_xlabel("strain rate (1/s): plateau of Eq. 7 for the runs")
     ax.set_ylabel("DIF = peak stress / fc (-)")
     ax.set_title(f"dynamic increase factor, fc = {fc / 1e6:.4g} MPa ({fc_source})", fontsize=9)
     ax.legend(fontsize=7)
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
-    return figures.save(fig, path)
+    return fig, ax
 
 
 def links_figure(runs, path):
