@@ -433,7 +433,10 @@ def calibrate(p, a):
         fixed["phi_i"] = start["phi_i"]
         base = {k: start[k] for k in ("E", "nu", "alpha", "beta", "chi")}
         base.update(fixed)
-        fit = (header["fit"] or "not recorded") + f" (taken from {a.start})"
+        fit = header["fit"] or "not recorded"
+        # a file calibrated from another keeps the origin of its fit once
+        if "(taken from" not in fit:
+            fit += f" (taken from {a.start})"
         say(f"step 1 skipped: alpha, beta, chi from {a.start}; E, nu, T, c, phi_i start from "
             f"its values")
         r_start = ratio_for_poisson(start["nu"], start["alpha"])
