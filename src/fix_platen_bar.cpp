@@ -30,6 +30,18 @@ using ConcreteDEM::VirtualBar;
 
 /* ---------------------------------------------------------------------- */
 
+void LAMMPS_NS::stop_on_root_message(LAMMPS *lmp, std::string message, const std::string &prefix)
+{
+  int length = static_cast<int>(message.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, lmp->world);
+  if (length == 0) return;
+  message.resize(length);
+  MPI_Bcast(&message[0], length, MPI_CHAR, 0, lmp->world);
+  lmp->error->all(FLERR, "{}: {}", prefix, message);
+}
+
+/* ---------------------------------------------------------------------- */
+
 VelocityTable LAMMPS_NS::read_table_everywhere(LAMMPS *lmp, const std::string &file, int column,
                                                double scale, Outside outside,
                                                const std::string &quantity)
@@ -46,13 +58,7 @@ VelocityTable LAMMPS_NS::read_table_everywhere(LAMMPS *lmp, const std::string &f
       message = e.what();
     }
   }
-  int length = static_cast<int>(message.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, world);
-  if (length > 0) {
-    message.resize(length);
-    MPI_Bcast(&message[0], length, MPI_CHAR, 0, world);
-    lmp->error->all(FLERR, "Fix platen: {}", message);
-  }
+  stop_on_root_message(lmp, message, "Fix platen");
   int rows = static_cast<int>(t.size());
   MPI_Bcast(&rows, 1, MPI_INT, 0, world);
   t.resize(rows);
@@ -352,21 +358,6 @@ void PlatenBar::check(int groupbit, int axis, const char *group_name, double wal
   const double k = wall ? wall_k : stiffness_behind(groupbit, axis, known);
   if (comm->me != 0) return;
   const double Z = bar->material().impedance();
-  if (wall) {
-    const double a = ConcreteDEM::coupling_number(bar->material(), k, update->dt);
-    utils::logmesg(lmp,
-                   "Fix platen {}: bar coupling: contact springs of the face wall to the "
-                   "elements of group {} within one radius of it k = {:.6g} N/m, k dt / Z = "
-                   "{:.6g} (stable below 2)\n",
-                   id, group_name, k, a);
-    if (a >= ConcreteDEM::COUPLING_LIMIT)
-      error->warning(FLERR,
-                     "Fix platen {}: the bar coupling may be unstable: k dt / Z = {:.6g} >= 2 "
-                     "(k = {:.6g} N/m, dt = {:.6g} s, Z = {:.6g} kg/s); reduce the time step "
-                     "below {:.6g} s",
-                     id, a, k, update->dt, Z, ConcreteDEM::COUPLING_LIMIT * Z / k);
-    return;
-  }
   if (!known) {
     utils::logmesg(lmp,
                    "Fix platen {}: bar coupling: no pair concrete links to estimate the "
@@ -375,17 +366,25 @@ void PlatenBar::check(int groupbit, int axis, const char *group_name, double wal
                    id, Z, update->dt, ConcreteDEM::COUPLING_LIMIT * Z / update->dt);
     return;
   }
+  // the springs behind the face: the wall's contacts, or the links of the layer
+  const std::string springs = wall
+      ? fmt::format("contact springs of the face wall to the elements of group {} within "
+                    "one radius of it",
+                    group_name)
+      : fmt::format("links from group {} to the other elements", group_name);
   const double a = ConcreteDEM::coupling_number(bar->material(), k, update->dt);
-  utils::logmesg(lmp,
-                 "Fix platen {}: bar coupling: links from group {} to the other elements "
-                 "k = {:.6g} N/m, k dt / Z = {:.6g} (stable below 2)\n",
-                 id, group_name, k, a);
+  utils::logmesg(
+      lmp, "Fix platen {}: bar coupling: {} k = {:.6g} N/m, k dt / Z = {:.6g} (stable below 2)\n",
+      id, springs, k, a);
+  // "may be" for a wall: its k counts every element within one radius of the face, touching
+  // it or not
   if (a >= ConcreteDEM::COUPLING_LIMIT)
     error->warning(FLERR,
-                   "Fix platen {}: the bar coupling is unstable: k dt / Z = {:.6g} >= 2 (k = "
+                   "Fix platen {}: the bar coupling {} unstable: k dt / Z = {:.6g} >= 2 (k = "
                    "{:.6g} N/m, dt = {:.6g} s, Z = {:.6g} kg/s); reduce the time step below "
                    "{:.6g} s",
-                   id, a, k, update->dt, Z, ConcreteDEM::COUPLING_LIMIT * Z / k);
+                   id, wall ? "may be" : "is", a, k, update->dt, Z,
+                   ConcreteDEM::COUPLING_LIMIT * Z / k);
 }
 
 /* ----------------------------------------------------------------------

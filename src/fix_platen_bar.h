@@ -23,6 +23,10 @@ enum class Outside;
 
 namespace LAMMPS_NS {
 
+// stops every rank with "prefix: message" when the message of rank 0 is not empty: an input
+// that rank 0 read and found wrong (collective)
+void stop_on_root_message(LAMMPS *lmp, std::string message, const std::string &prefix);
+
 // the velocity (or stress) table of a file, read by rank 0, its rows or its error broadcast;
 // quantity names the column in messages
 ConcreteDEM::VelocityTable read_table_everywhere(LAMMPS *lmp, const std::string &file, int column,

@@ -8,6 +8,7 @@
 #include "comm.h"
 #include "domain.h"
 #include "error.h"
+#include "fix_platen_bar.h"
 #include "group.h"
 #include "memory.h"
 #include "wall_contact.h"
@@ -115,13 +116,7 @@ void PlatenWall::create(int groupbit, int axis_, double mu_from_lateral, bool la
       message = e.what();
     }
   }
-  int length = static_cast<int>(message.size());
-  MPI_Bcast(&length, 1, MPI_INT, 0, world);
-  if (length > 0) {
-    message.resize(length);
-    MPI_Bcast(&message[0], length, MPI_CHAR, 0, world);
-    error->all(FLERR, "Fix platen: material: {}", message);
-  }
+  stop_on_root_message(lmp, message, "Fix platen: material");
   MPI_Bcast(values, 5, MPI_DOUBLE, 0, world);
   try {
     stiffness = std::make_unique<WallStiffness>(values[0], values[1],
