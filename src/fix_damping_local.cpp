@@ -73,32 +73,24 @@ void FixDampingLocal::setup(int vflag)
 
 void FixDampingLocal::post_force(int /*vflag*/)
 {
-  double **f = atom->f;
-  double **v = atom->v;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
-  double power = 0.0;
-  for (int i = 0; i < nlocal; i++) {
-    if (!(mask[i] & groupbit)) continue;
-    for (int d = 0; d < 3; d++) {
-      const double damped = ConcreteDEM::local_damping(f[i][d], v[i][d], lambda);
-      power += (damped - f[i][d]) * v[i][d];
-      f[i][d] = damped;
-    }
-  }
-  // the torques against the spins, likewise: quasi-static runs with rotations ring otherwise
-  if (torque && atom->torque_flag && atom->omega_flag) {
-    double **t = atom->torque;
-    double **omega = atom->omega;
+  // each component of a generalised force against its velocity; returns the power removed
+  auto damp = [&](double **f, double **v) {
+    double power = 0.0;
     for (int i = 0; i < nlocal; i++) {
       if (!(mask[i] & groupbit)) continue;
       for (int d = 0; d < 3; d++) {
-        const double damped = ConcreteDEM::local_damping(t[i][d], omega[i][d], lambda);
-        power += (damped - t[i][d]) * omega[i][d];
-        t[i][d] = damped;
+        const double damped = ConcreteDEM::local_damping(f[i][d], v[i][d], lambda);
+        power += (damped - f[i][d]) * v[i][d];
+        f[i][d] = damped;
       }
     }
-  }
+    return power;
+  };
+  double power = damp(atom->f, atom->v);
+  // the torques against the spins, likewise: quasi-static runs with rotations ring otherwise
+  if (torque && atom->torque_flag && atom->omega_flag) power += damp(atom->torque, atom->omega);
   // setup repeats the forces of the last step: no work is done then
   if (!update->setupflag) work_local += power * update->dt;
 }
