@@ -330,6 +330,26 @@ struct ShearCap {
     }
     return cohesion + Fn * tan_phi;
   }
+
+  // the damage that lowers the cohesion of a link in state st: 0 unless damage_coupled and
+  // softening; the softening damage D or, with secant, the secant damage D_s
+  double damage(const NormalLaw &law, const LinkNormalState &st, double Kn) const
+  {
+    if (!damage_coupled || !st.softening) return 0.0;
+    return secant ? law.secant_damage(st, Kn) : law.damage(st, Kn);
+  }
+
+  // The cap that the shear law needs for a trial force of squared magnitude trial2: cap(),
+  // except for an undamaged link in compression whose trial force is below its cohesion c S:
+  // then c S, which lies between the trial force and cap() (the friction part is >= 0 in
+  // compression), so that the return to the cap and shear rupture come out the same without
+  // the logarithm of the saturating friction
+  double cap_for_trial(double c, double surface, double N, double D, double trial2) const
+  {
+    const double cohesion = c * surface;
+    if (sigma_sat > 0.0 && D == 0.0 && N <= 0.0 && trial2 < cohesion * cohesion) return cohesion;
+    return cap(c, surface, N, D);
+  }
 };
 
 // Cap of a contact: max(Fn, 0) tan(phi_c).

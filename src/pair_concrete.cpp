@@ -835,21 +835,12 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           state = st.softening ? FixConcreteLinks::SOFTENING : FixConcreteLinks::INTACT;
           const double cohesion = cohesion_rated ? cf.c * dif : cf.c;
           const Vec3 trial = trial_shear(Fs, n, dt_shear * vt, Ks);
-          // the paper's cap unless an option of the cap applies to this link; an intact link
-          // in compression whose trial force is below its cohesion c S is below any cap with a
-          // saturating friction too (which is >= 0 there): no logarithm is needed then
+          // the paper's cap unless an option of the cap applies to this link
           const ShearCap &shear = shear_cap[law];
-          double cap;
-          if (st.softening && shear.damage_coupled)
-            cap = shear.cap(cohesion, S, N,
-                            shear.secant ? normal.secant_damage(st, Kn) : normal.damage(st, Kn));
-          else if (shear.sigma_sat > 0.0 &&
-                   (N > 0.0 || dot(trial, trial) >= cohesion * S * cohesion * S))
-            cap = shear.cap(cohesion, S, N, 0.0);
-          else if (shear.sigma_sat > 0.0)
-            cap = cohesion * S;
-          else
-            cap = link_shear_cap(cohesion, S, N, shear.tan_phi);
+          const double damage = shear.damage(normal, st, Kn);
+          const double cap = shear.sigma_sat > 0.0 || damage > 0.0
+              ? shear.cap_for_trial(cohesion, S, N, damage, dot(trial, trial))
+              : link_shear_cap(cohesion, S, N, shear.tan_phi);
           if (rupture_on && advance && shear_reaches_cap(trial, cap)) {
             // shear rupture: the link's elastic energy is released, a contact takes over
             breaks = true;

@@ -405,3 +405,25 @@ TEST(SecantDamage, LossOfTheSecantStiffness)
   const double Ds = law.secant_damage(st, Kn);
   EXPECT_NEAR(cap.cap(1e6, 1e-5, -10.0, Ds), 10.0 * (1.0 - Ds) + 8.0, 1e-9);
 }
+
+TEST(ShearCapOptions, CapForATrialForceChangesNoOutcome)
+{
+  const double t = 0.8, c = 2.0e6, S = 1e-5, cS = c * S;    // c S = 20 N
+  const ShearCap cap{t, false, 10.0e6};
+  // a compressed intact link with a trial force below c S: c S, below cap() and above |trial|
+  EXPECT_DOUBLE_EQ(cap.cap_for_trial(c, S, -300.0, 0.0, 15.0 * 15.0), cS);
+  EXPECT_LT(cS, cap.cap(c, S, -300.0, 0.0));
+  // a trial force at or above c S, tension, or damage: cap() itself
+  EXPECT_DOUBLE_EQ(cap.cap_for_trial(c, S, -300.0, 0.0, cS * cS), cap.cap(c, S, -300.0, 0.0));
+  EXPECT_DOUBLE_EQ(cap.cap_for_trial(c, S, 5.0, 0.0, 1.0), cap.cap(c, S, 5.0, 0.0));
+  EXPECT_DOUBLE_EQ(cap.cap_for_trial(c, S, -300.0, 0.3, 1.0), cap.cap(c, S, -300.0, 0.3));
+  // the damage that lowers c: none for an intact link or without the option
+  const NormalLaw law{Softening::LINEAR, 2.0};
+  LinkNormalState st;
+  const double Kn = 2e8, TS = 1e3;
+  law.force(2.0 * TS / Kn, Kn, TS, st);    // half-way down: D = 0.5, D_s = 0.75
+  EXPECT_EQ(cap.damage(law, st, Kn), 0.0);
+  EXPECT_NEAR((ShearCap{t, true, 0.0}.damage(law, st, Kn)), 0.5, 1e-12);
+  EXPECT_NEAR((ShearCap{t, true, 0.0, true}.damage(law, st, Kn)), 0.75, 1e-12);
+  EXPECT_EQ((ShearCap{t, true, 0.0}.damage(law, LinkNormalState{}, Kn)), 0.0);
+}
