@@ -146,25 +146,26 @@ def run_variant(name, args, base):
                                           ramp_strain=2e-4, stop_fraction=0.4,
                                           stop_stress=3.0 * args.fc))):
         work = folder / mode
-        log = work / "log.lammps"
-        if (work / "uniaxial.curve").is_file() and log.is_file() and \
-                "Total wall time" in log.read_text():
+        if finished(work):
             curves[mode] = read_curve(work)
         else:
             curves[mode] = run_uniaxial(specimen, coeffs, work, mode=mode, **common, **kw)
     return name, curves
 
 
-def metrics_of(name, curves, args, base):
-    t, c = curves["tension"], curves["compression"]
-    E = modulus_between(c.strain, c.stress, *ELASTIC_WINDOW)
-    tm = tension_metrics(t.strain, t.stress, t.strain_platens, args.length, E)
-    cm = compression_metrics(c.strain, c.stress, c.lateral, c.broken, c.softening, c.links,
-                             c.strain_platens)
-    coeffs, _, _ = variant_settings(name, base)
-    crit = criteria(cm, tm, args.target_ratio, args.fc)
-    return {"name": name, "description": VARIANTS[name][0], "T": coeffs["T"], "E": E,
-            "ft": tm.ft, "ft/T": tm.ft / coeffs["T"], "fc": cm.fc, "fc/ft": cm.fc / tm.ft,
+def row(name, description, T, tension, compression, length, target_ratio, fc_target):
+    """One row of the table: the criteria of a tension and a compression curve, each given as
+    a dict of arrays (compression: strain, stress, lateral, broken, softening, strain_platens
+    and links; tension: strain, stress, strain_platens), T the local tensile strength (NaN for
+    a peer)."""
+    c, t = compression, tension
+    E = modulus_between(c["strain"], c["stress"], *ELASTIC_WINDOW)
+    tm = tension_metrics(t["strain"], t["stress"], t["strain_platens"], length, E)
+    cm = compression_metrics(c["strain"], c["stress"], c["lateral"], c["broken"],
+                             c["softening"], c["links"], c["strain_platens"])
+    crit = criteria(cm, tm, target_ratio, fc_target)
+    return {"name": name, "description": description, "T": T, "E": E,
+            "ft": tm.ft, "ft/T": tm.ft / T, "fc": cm.fc, "fc/ft": cm.fc / tm.ft,
             "strain_peak": cm.strain_peak, "lateral": cm.lateral_ratio,
             "dilatancy": cm.dilatancy_onset, "broken": cm.broken, "damaged": cm.damaged,
             "post_peak": cm.post_peak, "end": cm.end, "tension_linearity": tm.linearity,
@@ -172,26 +173,28 @@ def metrics_of(name, curves, args, base):
             "criteria": {k: [v[0], bool(v[1])] for k, v in crit.items()}}
 
 
-def peer_row(compression, tension, args, base, name="YADE CPM"):
+def metrics_of(name, curves, args, base):
+    t, c = curves["tension"], curves["compression"]
+    coeffs, _, _ = variant_settings(name, base)
+    compression = dict(strain=c.strain, stress=c.stress, lateral=c.lateral, broken=c.broken,
+                       softening=c.softening, links=c.links, strain_platens=c.strain_platens)
+    tension = dict(strain=t.strain, stress=t.stress, strain_platens=t.strain_platens)
+    return row(name, VARIANTS[name][0], coeffs["T"], tension, compression, args.length,
+               args.target_ratio, args.fc)
+
+
+def peer_row(compression, tension, args, name="YADE CPM"):
     """The row of a peer run by tools/peers/yade_cpm_uniaxial.py (curve columns: time, strain,
     stress, lateral, damaged links, links with omega > 0.99, strain of the platens, links):
     the same criteria from the same gauges. Its "broken" are links with omega > 0.99 (CPM never
     deletes a link), its "damaged" every link with omega > 0."""
     c = np.loadtxt(compression, comments="#", ndmin=2)
     t = np.loadtxt(tension, comments="#", ndmin=2)
-    links = float(c[0, 7])
-    E = modulus_between(c[:, 1], c[:, 2], *ELASTIC_WINDOW)
-    tm = tension_metrics(t[:, 1], t[:, 2], t[:, 6], args.length, E)
-    cm = compression_metrics(c[:, 1], c[:, 2], c[:, 3], c[:, 5], c[:, 4] - c[:, 5], links,
-                             c[:, 6])
-    crit = criteria(cm, tm, args.target_ratio, args.fc)
-    return {"name": name, "description": "YADE 2023.02a CPM, tools/peers/yade_cpm_uniaxial.py",
-            "T": float("nan"), "E": E, "ft": tm.ft, "ft/T": float("nan"), "fc": cm.fc,
-            "fc/ft": cm.fc / tm.ft, "strain_peak": cm.strain_peak, "lateral": cm.lateral_ratio,
-            "dilatancy": cm.dilatancy_onset, "broken": cm.broken, "damaged": cm.damaged,
-            "post_peak": cm.post_peak, "end": cm.end, "tension_linearity": tm.linearity,
-            "G_F": tm.fracture_energy, "tension_end": tm.end_stress,
-            "criteria": {k: [v[0], bool(v[1])] for k, v in crit.items()}}
+    comp = dict(strain=c[:, 1], stress=c[:, 2], lateral=c[:, 3], broken=c[:, 5],
+                softening=c[:, 4] - c[:, 5], links=float(c[0, 7]), strain_platens=c[:, 6])
+    tens = dict(strain=t[:, 1], stress=t[:, 2], strain_platens=t[:, 6])
+    return row(name, "YADE 2023.02a CPM, tools/peers/yade_cpm_uniaxial.py", float("nan"),
+               tens, comp, args.length, args.target_ratio, args.fc)
 
 
 def fmt(x, spec=".2f"):
@@ -250,8 +253,11 @@ def figure(results, path, fc_target, peer=None):
     plt.close(fig)
 
 
-def _read(path):
-    return path.read_text() if path.is_file() else ""
+def finished(work):
+    """Whether the test in folder work has run to its end (its curve and a complete log)."""
+    log = work / "log.lammps"
+    return (work / "uniaxial.curve").is_file() and log.is_file() and \
+        "Total wall time" in log.read_text()
 
 
 def run(args):
@@ -268,19 +274,18 @@ def run(args):
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     if args.table_only:
-        finished = [n for n in names if all(
-            "Total wall time" in _read(out / n / m / "log.lammps")
-            for m in ("tension", "compression"))]
-        missing = [n for n in names if n not in finished]
+        complete = [n for n in names
+                    if all(finished(out / n / m) for m in ("tension", "compression"))]
+        missing = [n for n in names if n not in complete]
         if missing:
             print(f"not finished, left out: {', '.join(missing)}", file=sys.stderr)
-        names = finished
+        names = complete
     done = run_parallel([functools.partial(run_variant, n, args, base) for n in names],
                         jobs=args.jobs)
     results = dict(done)
     rows = [metrics_of(n, results[n], args, base) for n in names]
     if args.peer:
-        rows.append(peer_row(args.peer[0], args.peer[1], args, base))
+        rows.append(peer_row(args.peer[0], args.peer[1], args))
     gf_mc = model_code_fracture_energy(args.fc)
     text = table(rows, gf_mc)
     (out / "study.md").write_text(text + "\n")

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from concretedem.lammpsio import read_thermo
-from closed_form import link_stiffness
+from closed_form import TWO_ELEMENTS, link_stiffness
 from lmprun import LammpsError, run_deck
 
 T, C, PHI_I = 2.8e6, 10e6, 30.0
@@ -20,19 +20,7 @@ S = math.pi * R ** 2
 V = 0.01      # m/s
 DT = 1e-7     # du = 1e-9 m per step
 
-DECK = """
-units si
-atom_style sphere
-atom_modify map array
-boundary f f f
-comm_modify vel yes
-region box block -0.01 0.02 -0.01 0.01 -0.01 0.01
-create_box 1 box
-create_atoms 1 single 0 0 0
-create_atoms 1 single ${d0} 0 0
-set atom * diameter ${d}
-set atom * density 2500
-pair_style concrete gamma 1.5 STYLE
+DECK = TWO_ELEMENTS + """pair_style concrete gamma 1.5 STYLE
 pair_coeff * * E 30e9 nu 0.2 alpha 3 beta 2 chi 1 T 2.8e6 c ${c} phi_i 30 phi_c 20 &
   zeta ${zeta} LAW
 neighbor 0.5e-3 bin
@@ -55,7 +43,7 @@ def run_moves(tmp_path, moves, d0=2 * R, zeta=2.0, law="", style="", c=C):
     text = DECK.replace("STYLE", style).replace("LAW", law)
     for k, (vx, vy, n) in enumerate(moves):
         text += f"fix mv{k} two move linear {vx} {vy} 0\nrun {n}\nunfix mv{k}\n"
-    run_deck(text, tmp_path, variables={"d0": d0, "d": 2 * R, "zeta": zeta, "c": c})
+    run_deck(text, tmp_path, variables={"d0": d0, "zeta": zeta, "c": c})
     return read_thermo(tmp_path / "log.lammps")
 
 
@@ -182,7 +170,7 @@ def run_file(tmp_path, style, extra):
     tmp_path.mkdir(parents=True, exist_ok=True)
     f = write_file(tmp_path / "m.concrete", extra)
     return run_deck(FILE_DECK.replace("STYLE", style), tmp_path,
-                    variables={"d0": 2 * R, "d": 2 * R, "file": f})
+                    variables={"d0": 2 * R, "file": f})
 
 
 def test_a_file_calibrated_at_another_gamma_stops_the_run(tmp_path):
@@ -233,7 +221,7 @@ def test_damping_of_the_spins(tmp_path):
              "run 4000\n")
     ratios = {}
     for torque in ("yes", "no"):
-        run_deck(deck, tmp_path / torque, variables={"d0": 2 * R, "d": 2 * R, "zeta": 2,
+        run_deck(deck, tmp_path / torque, variables={"d0": 2 * R, "zeta": 2,
                                                      "c": C, "lam": lam, "torque": torque})
         (block,) = read_thermo(tmp_path / torque / "log.lammps")
         w = block["v_w1"]
@@ -262,7 +250,7 @@ timestep ${dt3}
 run 0
 """
     with pytest.raises(LammpsError) as err:
-        run_deck(deck, tmp_path, variables={"d0": 2 * R, "d": 2 * R, "zeta": 2, "c": C})
+        run_deck(deck, tmp_path, variables={"d0": 2 * R, "zeta": 2, "c": C})
     log = err.value.log
     half = log.split("MARK HALF")[-1].split("MARK THREE")[0]
     assert "critical time step estimate" in half and "WARNING" not in half, half
@@ -274,5 +262,5 @@ def test_tau_that_is_not_a_time_is_named(tmp_path):
     deck = DECK.replace("STYLE", "rate ceb sigma_cs 60e6 tau autom").replace("LAW", "") + \
         "run 0\n"
     with pytest.raises(LammpsError) as err:
-        run_deck(deck, tmp_path, variables={"d0": 2 * R, "d": 2 * R, "zeta": 2, "c": C})
+        run_deck(deck, tmp_path, variables={"d0": 2 * R, "zeta": 2, "c": C})
     assert "tau 'autom' must be a time (s, >= 0) or 'auto'" in err.value.log

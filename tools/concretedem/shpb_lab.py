@@ -220,21 +220,30 @@ def out_of_equilibrium(curves, limit=None):
         return ~(np.abs(d) <= limit)
 
 
-def read_curve(path):
-    """An experimental stress-strain curve: rows 'strain stress' (stress in MPa), separated
-    by commas or blanks; '#' starts a comment, a first line that is not numbers is a header.
-    Returns (strain, stress in Pa); errors name file:line."""
-    strain, stress = [], []
+def numeric_rows(path, columns):
+    """(line number, values) of the rows of a small text table: numbers separated by commas or
+    blanks, '#' starts a comment, a first line that is not numbers is a header. A row that is
+    not numbers is an error naming file:line and the expected columns."""
+    rows = []
     for lineno, line in enumerate(Path(path).read_text().splitlines(), 1):
         words = line.split("#", 1)[0].replace(",", " ").split()
         if not words:
             continue
         try:
-            values = [float(w) for w in words]
+            rows.append((lineno, [float(w) for w in words]))
         except ValueError:
-            if not strain and lineno == 1:
+            if not rows and lineno == 1:
                 continue    # a header line
-            raise InputError(f"{path}:{lineno}: '{line.strip()}' is not 'strain stress'")
+            raise InputError(f"{path}:{lineno}: '{line.strip()}' is not '{columns}'")
+    return rows
+
+
+def read_curve(path):
+    """An experimental stress-strain curve: rows 'strain stress' (stress in MPa), separated
+    by commas or blanks; '#' starts a comment, a first line that is not numbers is a header.
+    Returns (strain, stress in Pa); errors name file:line."""
+    strain, stress = [], []
+    for lineno, values in numeric_rows(path, "strain stress"):
         if len(values) < 2 or not all(np.isfinite(values[:2])):
             raise InputError(f"{path}:{lineno}: two finite numbers expected (strain, stress "
                              "in MPa)")
@@ -254,17 +263,7 @@ def read_dif_band(path):
     commas or blanks, in increasing rate; '#' comments, a first line that is not numbers is a
     header. Returns (rate, low, high); errors name file:line."""
     rows = []
-    for lineno, line in enumerate(Path(path).read_text().splitlines(), 1):
-        words = line.split("#", 1)[0].replace(",", " ").split()
-        if not words:
-            continue
-        try:
-            values = [float(w) for w in words]
-        except ValueError:
-            if not rows and lineno == 1:
-                continue    # a header line
-            raise InputError(f"{path}:{lineno}: '{line.strip()}' is not "
-                             "'strain_rate dif_low dif_high'")
+    for lineno, values in numeric_rows(path, "strain_rate dif_low dif_high"):
         if len(values) != 3 or not all(np.isfinite(values)) or values[0] <= 0 \
                 or values[1] > values[2]:
             raise InputError(f"{path}:{lineno}: expected a rate > 0 and dif_low <= dif_high")

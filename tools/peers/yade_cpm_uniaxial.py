@@ -8,6 +8,8 @@
 #     yade -n -j1 -x tools/peers/yade_cpm_uniaxial.py
 #
 # Environment: CPM_MODE (compression | tension), CPM_DATA, CPM_OUT, CPM_RATE (1/s, 0.5),
+# CPM_LENGTH, CPM_RADIUS, CPM_AREA (the specimen: 0.12 m, 0.02 m, pi 0.02^2 m2), CPM_RECORD
+# (steps between rows, 100),
 # CPM_MAX_STRAIN (8e-3 compression, 1.5e-3 tension), CPM_STOP (stop once the stress falls
 # below this fraction of its peak: 0.4 compression, 0.03 tension), and the CpmMat values
 # CPM_YOUNG 26.5e9, CPM_POISSON 0.2, CPM_EPS0 7.76e-5 (epsCrackOnset), CPM_SIGMAT 3.0e6,
@@ -67,8 +69,7 @@ for a in atoms:
 zs = [b.state.pos[2] for b in O.bodies]
 zlo, zhi = min(zs), max(zs)
 rmax = max(b.shape.radius for b in O.bodies)
-length = zhi - zlo + 2 * 0.0    # the data file's span of centres; the nominal length below
-length = float(env("CPM_LENGTH", "0.12"))
+length = float(env("CPM_LENGTH", "0.12"))    # the specimen's nominal length (m)
 area = float(env("CPM_AREA", str(math.pi * 0.02 ** 2)))
 R = float(env("CPM_RADIUS", "0.02"))
 bot = [b.id for b in O.bodies if b.state.pos[2] <= zlo + rmax]
@@ -107,7 +108,7 @@ nlinks = sum(1 for i in O.interactions if i.isReal)
 print(f"yade_cpm_uniaxial: {len(O.bodies)} spheres, {nlinks} links, dt {O.dt:.4g} s")
 
 gauge0 = (sum(ref[i][2] for i in q3) / len(q3)) - (sum(ref[i][2] for i in q1) / len(q1))
-rows, peak = [], 0.0
+peak = 0.0
 outf = open(out, "w")
 outf.write("# time strain stress lateral damaged omega>0.99 strain_platens links\n")
 
