@@ -352,6 +352,93 @@ struct ShearCap {
   }
 };
 
+// Slip softening of the shear cohesion (an option beyond the paper, with shear rupture): a
+// link whose trial shear force passes its cap slips plastically instead of breaking at once;
+// its cohesion falls linearly with the accumulated plastic slip s and is gone, and the link
+// broken, at the slip length s_f = zeta u_s, with u_s = c S / Ks the elastic shear
+// displacement at the cohesion. zeta = 0 is the brittle rupture of shear_rupture.
+struct SlipSoftening {
+  double zeta = 0.0;
+
+  bool active() const { return zeta > 0.0; }
+  // the slip length of a link of cohesion force cS (c S) and shear stiffness Ks
+  double slip_length(double cS, double Ks) const { return Ks > 0.0 ? zeta * cS / Ks : 0.0; }
+  // the damage of the cohesion after a plastic slip s: s / s_f, 1 at and beyond s_f
+  double damage(double s, double cS, double Ks) const
+  {
+    const double sf = slip_length(cS, Ks);
+    return sf > 0.0 && s < sf ? s / sf : 1.0;
+  }
+  // the plastic slip of a step whose trial force of magnitude sqrt(trial2) returns to the cap
+  static double slip_increment(double trial2, double cap, double Ks)
+  {
+    const double mag = std::sqrt(trial2);
+    const double over = mag - (cap > 0.0 ? cap : 0.0);
+    return over > 0.0 && Ks > 0.0 ? over / Ks : 0.0;
+  }
+};
+
+// Damages of one cohesion combined: c (1 - D) (1 - D_slip) = c (1 - combined_damage).
+constexpr double combined_damage(double D, double D_slip)
+{
+  return 1.0 - (1.0 - D) * (1.0 - D_slip);
+}
+
+/* ---------------------------------------------------------------------
+   Rolling and twisting resistance (an option beyond the paper, with rotations): elastic-
+   plastic moments between the two elements of a link or contact, driven by their relative
+   rotation. With R = Ra Rb / (Ra + Rb) and Ks the shear stiffness of the pair:
+   - rolling (the relative rotation across the centre line): K_r = beta_r Ks R^2, capped at
+     eta_r R F_cap;
+   - twisting (about the centre line): K_t = beta_t Ks R^2, capped at eta_t R F_cap;
+   F_cap is the shear cap of the pair at this step (c S (1 - D) + Fn tan(phi_i) for a link,
+   Fn tan(phi_c) for a contact), so a moment is limited by the same capacity as the shear force
+   and vanishes with it. The rolling moment is stored as a vector normal to n, rotated with the
+   pair like the shear force; the twisting moment as a scalar along n.
+------------------------------------------------------------------------ */
+
+struct MomentLaw {
+  double beta_r = 0.0, eta_r = 0.0, beta_t = 0.0, eta_t = 0.0;
+
+  bool active() const { return beta_r > 0.0 || beta_t > 0.0; }
+  static double radius(double Ra, double Rb) { return Ra * Rb / (Ra + Rb); }
+
+  // One step: the moments on b (rolling Mr, twisting Mt about n) from their stored values and
+  // the relative rotation dtheta = (omega_b - omega_a) dt of b against a. Adds the energy the
+  // return to the caps releases to dissipated.
+  void update(Vec3 &Mr, double &Mt, const Vec3 &n, const Vec3 &dtheta, double Ks, double R,
+              double F_cap, double &dissipated) const
+  {
+    const double R2Ks = R * R * Ks;
+    const double twist = dot(dtheta, n);
+    const Vec3 roll = dtheta - twist * n;
+    const double cap_force = F_cap > 0.0 ? F_cap : 0.0;
+    if (beta_r > 0.0) {
+      const double Kr = beta_r * R2Ks;
+      double released;
+      Mr = cap_shear(rotate_shear(Mr, n) - Kr * roll, eta_r * R * cap_force, Kr, released);
+      dissipated += released;
+    }
+    if (beta_t > 0.0) {
+      const double Kt = beta_t * R2Ks;
+      const double trial = Mt - Kt * twist, cap = eta_t * R * cap_force;
+      const double capped = std::fabs(trial) > cap ? std::copysign(cap, trial) : trial;
+      if (Kt > 0.0) dissipated += 0.5 * (trial * trial - capped * capped) / Kt;
+      Mt = capped;
+    }
+  }
+
+  // the elastic energy of the moments
+  double energy(const Vec3 &Mr, double Mt, double Ks, double R) const
+  {
+    const double R2Ks = R * R * Ks;
+    double e = 0.0;
+    if (beta_r > 0.0 && R2Ks > 0.0) e += 0.5 * dot(Mr, Mr) / (beta_r * R2Ks);
+    if (beta_t > 0.0 && R2Ks > 0.0) e += 0.5 * Mt * Mt / (beta_t * R2Ks);
+    return e;
+  }
+};
+
 // Cap of a contact: max(Fn, 0) tan(phi_c).
 constexpr double contact_shear_cap(double N, double tan_phi_c)
 {

@@ -22,8 +22,8 @@ using namespace FixConst;
 FixConcreteLinks::FixConcreteLinks(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), natoms_now(0), natoms_lost(0), step_lost(-1), npartner(nullptr),
     nlinks0(nullptr), nbroken(nullptr), energy_damage(nullptr), energy_friction(nullptr),
-    links_created(0), gamma_links(0.0), pair(nullptr), nmax(0), capacity(nullptr), offset(nullptr),
-    pending(nullptr), pending_initial(false), maxpartner(0)
+    links_created(0), gamma_links(0.0), pair(nullptr), slot_extra(0), nmax(0), capacity(nullptr),
+    offset(nullptr), pending(nullptr), pending_initial(false), maxpartner(0)
 {
   if (narg != 3) error->all(FLERR, "Illegal fix CONCRETE_LINKS command");
   restart_global = 1;
@@ -128,15 +128,22 @@ void FixConcreteLinks::compact()
   bigint live = 0;
   for (int i = 0; i < nlocal; i++) live += npartner[i];
   std::vector<Link> fresh;
+  std::vector<double> xfresh;
   fresh.reserve(live);
+  xfresh.reserve(live * slot_extra);
   for (int i = 0; i < nlocal; i++) {
     const Link *block = links_of(i);
     const int start = fresh.size();
     fresh.insert(fresh.end(), block, block + npartner[i]);
+    if (slot_extra) {
+      const double *xb = extras_of(i);
+      xfresh.insert(xfresh.end(), xb, xb + (bigint) npartner[i] * slot_extra);
+    }
     offset[i] = start;
     capacity[i] = npartner[i];
   }
   pool.swap(fresh);
+  xpool.swap(xfresh);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -144,7 +151,32 @@ void FixConcreteLinks::compact()
 void FixConcreteLinks::note_count(int n)
 {
   if (n > maxpartner) maxpartner = n;
-  maxexchange = NATOM + maxpartner * NPACK;
+  maxexchange = NATOM + maxpartner * (NPACK + slot_extra);
+}
+
+/* ----------------------------------------------------------------------
+   the extra state per slot that the options of the law need; a new layout starts from zero
+------------------------------------------------------------------------- */
+
+void FixConcreteLinks::set_slot_extra(int n)
+{
+  if (n == slot_extra) return;
+  slot_extra = n;
+  xpool.assign(pool.size() * n, 0.0);
+  note_count(0);
+}
+
+/* ---------------------------------------------------------------------- */
+
+void FixConcreteLinks::move_slot(int i, int from, int to)
+{
+  Link *block = links_of(i);
+  block[to] = block[from];
+  if (slot_extra) {
+    double *xb = extras_of(i);
+    std::copy(xb + (bigint) from * slot_extra, xb + (bigint) (from + 1) * slot_extra,
+              xb + (bigint) to * slot_extra);
+  }
 }
 
 /* ----------------------------------------------------------------------
@@ -160,11 +192,17 @@ FixConcreteLinks::Link *FixConcreteLinks::reserve(int i, int n)
       error->one(FLERR, "Concrete link store: more than {} link slots on one rank", MAXSMALLINT);
     if (offset[i] + capacity[i] == start && capacity[i] > 0) {
       pool.resize(offset[i] + newcap);    // the block is last: extend it
+      xpool.resize(pool.size() * slot_extra);
     } else {
       pool.resize(start + newcap);
-      if (npartner[i] > 0)
+      xpool.resize(pool.size() * slot_extra);
+      if (npartner[i] > 0) {
         std::copy(pool.begin() + offset[i], pool.begin() + offset[i] + npartner[i],
                   pool.begin() + start);
+        std::copy(xpool.begin() + (bigint) offset[i] * slot_extra,
+                  xpool.begin() + (bigint) (offset[i] + npartner[i]) * slot_extra,
+                  xpool.begin() + start * slot_extra);
+      }
       offset[i] = start;
     }
     capacity[i] = newcap;
@@ -200,6 +238,7 @@ void FixConcreteLinks::grow_arrays(int newnmax)
 void FixConcreteLinks::add_link(int i, tagint partner, double d0)
 {
   Link *block = reserve(i, npartner[i] + 1);
+  if (slot_extra) std::fill_n(extras_of(i) + (bigint) npartner[i] * slot_extra, slot_extra, 0.0);
   Link &l = block[npartner[i]++];
   l = Link();
   l.partner = partner;
@@ -230,9 +269,10 @@ int FixConcreteLinks::insert_contact(int i, tagint partner)
   Link *block = reserve(i, npartner[i] + 1);
   int k = npartner[i];
   while (k > 0 && block[k - 1].partner > partner) {
-    block[k] = block[k - 1];
+    move_slot(i, k - 1, k);
     k--;
   }
+  if (slot_extra) std::fill_n(extras_of(i) + (bigint) k * slot_extra, slot_extra, 0.0);
   block[k] = Link();
   block[k].partner = partner;
   block[k].state = CONTACT;
@@ -253,6 +293,8 @@ void FixConcreteLinks::sort_links(int i)
     return a.partner == b.partner;
   });
   npartner[i] = end - block;
+  // links are sorted once, as they are created: their extra state is zero
+  if (slot_extra) std::fill_n(extras_of(i), (bigint) npartner[i] * slot_extra, 0.0);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -298,8 +340,18 @@ void FixConcreteLinks::count_break(int i, int j)
 void FixConcreteLinks::flush_pending()
 {
   if (!links_created) return;
-  comm->reverse_comm(this);
+  // only when a rank holds pending counts: the ghost atoms of a configuration that no run
+  // has set up yet (after read_restart, balance or delete_atoms) are not those of the
+  // communication pattern, and nothing is pending there
   const int nall = atom->nlocal + atom->nghost;
+  int mine = 0, any = 0;
+  for (int i = atom->nlocal; i < nall && !mine; i++) mine = pending[i] != 0;
+  MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, world);
+  if (!any) {
+    pending_initial = false;
+    return;
+  }
+  comm->reverse_comm(this);
   for (int i = atom->nlocal; i < nall; i++) pending[i] = 0;
   pending_initial = false;
 }
@@ -361,7 +413,9 @@ int FixConcreteLinks::pack_exchange(int i, double *buf)
   buf[m++] = nbroken[i];
   buf[m++] = energy_damage[i];
   buf[m++] = energy_friction[i];
+  buf[m++] = slot_extra;
   const Link *block = links_of(i);
+  const double *xb = extras_of(i);
   for (int k = 0; k < npartner[i]; k++) {
     const Link &l = block[k];
     buf[m++] = ubuf(l.partner).d;
@@ -372,6 +426,7 @@ int FixConcreteLinks::pack_exchange(int i, double *buf)
     buf[m++] = l.fs[2];
     buf[m++] = l.umax;    // or edot: the two share the slot
     buf[m++] = l.strength;
+    for (int e = 0; e < slot_extra; e++) buf[m++] = xb[(bigint) k * slot_extra + e];
   }
   return m;
 }
@@ -386,8 +441,13 @@ int FixConcreteLinks::unpack_exchange(int nlocal, double *buf)
   nbroken[nlocal] = static_cast<int>(buf[m++]);
   energy_damage[nlocal] = buf[m++];
   energy_friction[nlocal] = buf[m++];
+  // extra state written with a layout that this store does not have yet (a restart read
+  // before the pair style's settings apply) is adopted
+  const int nx = static_cast<int>(buf[m++]);
+  if (nx > slot_extra) set_slot_extra(nx);
   npartner[nlocal] = capacity[nlocal] = 0;    // the slot's previous owner left its block
   Link *block = reserve(nlocal, n);
+  double *xb = extras_of(nlocal);
   npartner[nlocal] = n;
   for (int k = 0; k < n; k++) {
     Link &l = block[k];
@@ -399,6 +459,11 @@ int FixConcreteLinks::unpack_exchange(int nlocal, double *buf)
     l.fs[2] = buf[m++];
     l.umax = buf[m++];
     l.strength = buf[m++];
+    for (int e = 0; e < nx; e++) {
+      const double value = buf[m++];
+      if (e < slot_extra) xb[(bigint) k * slot_extra + e] = value;
+    }
+    for (int e = nx; e < slot_extra; e++) xb[(bigint) k * slot_extra + e] = 0.0;
   }
   return m;
 }
@@ -450,7 +515,7 @@ void FixConcreteLinks::unpack_restart(int nlocal, int nth)
 
 int FixConcreteLinks::size_restart(int i)
 {
-  return 1 + NATOM + npartner[i] * NPACK;
+  return 1 + NATOM + npartner[i] * (NPACK + slot_extra);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -459,7 +524,7 @@ int FixConcreteLinks::maxsize_restart()
 {
   int localmax = 0;
   for (int i = 0; i < atom->nlocal; i++) localmax = MAX(localmax, npartner[i]);
-  return 1 + NATOM + localmax * NPACK;
+  return 1 + NATOM + localmax * (NPACK + slot_extra);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -467,5 +532,5 @@ int FixConcreteLinks::maxsize_restart()
 double FixConcreteLinks::memory_usage()
 {
   return (double) nmax * (6 * sizeof(int) + 2 * sizeof(double)) +
-      (double) pool.capacity() * sizeof(Link);
+      (double) pool.capacity() * sizeof(Link) + (double) xpool.capacity() * sizeof(double);
 }

@@ -56,11 +56,14 @@ class FixConcreteLinks : public Fix {
     };
     double strength;    // T S fixed at rupture onset (0 before)
   };
-  // doubles per slot in exchange and restart buffers
+  // doubles per slot in exchange and restart buffers (and the slot's extra state after them)
   static constexpr int NPACK = 8;
   // doubles per atom before its slots: # of slots, initial links, broken links, dissipated
-  // energies (damage, friction)
-  static constexpr int NATOM = 5;
+  // energies (damage, friction), extra doubles per slot
+  static constexpr int NATOM = 6;
+  // the extra state of a slot, when an option of the law needs it (set_slot_extra): the
+  // rolling moment (3), the twisting moment, the plastic slip
+  enum { X_ROLL = 0, X_TWIST = 3, X_SLIP = 4, NX = 5 };
 
   FixConcreteLinks(class LAMMPS *, int, char **);
   ~FixConcreteLinks() override;
@@ -90,6 +93,17 @@ class FixConcreteLinks : public Fix {
   // the slots of local atom i: links_of(i)[0 .. npartner[i]-1], ordered by partner ID;
   // valid until the next add_link() or insert_contact()
   Link *links_of(int i) { return pool.data() + offset[i]; }
+  // the extra state of atom i's slots, slot_extra doubles each in the same order (nullptr
+  // when slot_extra is 0); valid as long as links_of(i)
+  double *extras_of(int i)
+  {
+    return slot_extra ? xpool.data() + (bigint) offset[i] * slot_extra : nullptr;
+  }
+  // the number of extra doubles per slot; a change resets the extra state of all slots
+  void set_slot_extra(int n);
+  int slot_extra;
+  // moves slot `from` of atom i to slot `to` (with its extra state)
+  void move_slot(int i, int from, int to);
   // appends a link of atom i (order restored by sort_links)
   void add_link(int i, tagint partner, double d0);
   // the slot of partner in atom i's block, or -1
@@ -128,7 +142,8 @@ class FixConcreteLinks : public Fix {
   int *pending;            // counts of ghost atoms for their owners: of broken links, or of
   bool pending_initial;    // initial links while links are being created
   std::vector<Link> pool;
-  int maxpartner;    // largest npartner seen, for the exchange buffer size
+  std::vector<double> xpool;    // slot_extra doubles per slot of pool
+  int maxpartner;               // largest npartner seen, for the exchange buffer size
 
   Link *reserve(int i, int n);    // room for n slots in atom i's block, keeping its slots
   void note_count(int n);

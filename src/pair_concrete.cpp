@@ -75,8 +75,9 @@ PairConcrete::PairConcrete(LAMMPS *lmp) :
     Pair(lmp), gamma(1.0), links_setup(1), rate_kind(RATE_NONE), rate_tau(-1.0), rate_cohesion(0),
     tau(0.0), shear_rupture(0), shear_rupture_given(0), rotation_given(0), timestep_stop(1),
     coeff_source("pair_coeff"), coeffs(nullptr), kn_scale(nullptr), ratio(nullptr),
-    tan_phi_i(nullptr), tan_phi_c(nullptr), rotation(0), maxrad(0.0), dt_critical(0.0),
-    links(nullptr), candidates_built(-1), reverse_mode(REVERSE_FORCES), stiffness(nullptr)
+    tan_phi_i(nullptr), tan_phi_c(nullptr), slot_extra(0), rotation(0), maxrad(0.0),
+    dt_critical(0.0), links(nullptr), candidates_built(-1), reverse_mode(REVERSE_FORCES),
+    stiffness(nullptr)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -336,16 +337,31 @@ void PairConcrete::coeff(int narg, char **arg)
   }
 
   Coeffs c;
-  double *field[NPARAMETERS] = {&c.E,          &c.nu,
-                                &c.alpha,      &c.beta,
-                                &c.chi,        &c.T,
-                                &c.c,          &c.phi_i,
-                                &c.phi_c,      &c.zeta,
-                                &c.softening,  &c.cohesion_damage,
-                                &c.reclose,    &c.sigma_sat,
-                                &c.knee_force, &c.knee_zeta,
-                                &c.gamma,      &c.shear_rupture,
-                                &c.rotation,   &c.links_per_element};
+  double *field[NPARAMETERS] = {&c.E,
+                                &c.nu,
+                                &c.alpha,
+                                &c.beta,
+                                &c.chi,
+                                &c.T,
+                                &c.c,
+                                &c.phi_i,
+                                &c.phi_c,
+                                &c.zeta,
+                                &c.softening,
+                                &c.cohesion_damage,
+                                &c.reclose,
+                                &c.sigma_sat,
+                                &c.knee_force,
+                                &c.knee_zeta,
+                                &c.slip_zeta,
+                                &c.rolling_beta,
+                                &c.rolling_eta,
+                                &c.twisting_beta,
+                                &c.twisting_eta,
+                                &c.gamma,
+                                &c.shear_rupture,
+                                &c.rotation,
+                                &c.links_per_element};
   for (int k = 0; k < NPARAMETERS; k++) *field[k] = p.value[k];
   check_coeffs(c, where);
   coeff_source = where;
@@ -394,6 +410,21 @@ void PairConcrete::check_coeffs(const Coeffs &c, const std::string &where)
   if (c.sigma_sat < 0.0)
     error->all(FLERR, "Pair style concrete ({}): sigma_sat = {} must be >= 0 (0: off)", where,
                c.sigma_sat);
+  const double moment_values[5] = {c.slip_zeta, c.rolling_beta, c.rolling_eta, c.twisting_beta,
+                                   c.twisting_eta};
+  const char *moment_names[5] = {"slip_zeta", "rolling_beta", "rolling_eta", "twisting_beta",
+                                 "twisting_eta"};
+  for (int m = 0; m < 5; m++)
+    if (moment_values[m] < 0.0)
+      error->all(FLERR, "Pair style concrete ({}): {} = {} must be >= 0 (0: off)", where,
+                 moment_names[m], moment_values[m]);
+  for (int m = 1; m < 5; m += 2)
+    if ((moment_values[m] > 0.0) != (moment_values[m + 1] > 0.0))
+      error->all(FLERR,
+                 "Pair style concrete ({}): {} = {} and {} = {}: a resistance needs both its "
+                 "stiffness (beta) and its strength (eta) > 0, or neither",
+                 where, moment_names[m], moment_values[m], moment_names[m + 1],
+                 moment_values[m + 1]);
   if (c.gamma >= 0.0 && c.gamma < 1.0)
     error->all(FLERR, "Pair style concrete ({}): gamma = {} must be >= 1", where, c.gamma);
   if (c.links_per_element < 0.0)
@@ -546,6 +577,29 @@ void PairConcrete::init_style()
   }
   links->pair = this;
 
+  // the options that keep state per slot beyond the Link: slip softening needs shear rupture,
+  // moments need rotations
+  slot_extra = 0;
+  for (int i = 1; i <= atom->ntypes; i++) {
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (!setflag[i][j]) continue;
+      const Coeffs &c = coeffs[i][j];
+      if (c.slip_zeta > 0.0 && !shear_rupture)
+        error->all(FLERR,
+                   "Pair style concrete: slip_zeta {} (atom types {} {}) softens the cohesion "
+                   "of a link before its shear rupture: it needs 'shear_rupture yes'",
+                   c.slip_zeta, i, j);
+      const bool moments = c.rolling_beta > 0.0 || c.twisting_beta > 0.0;
+      if (moments && !rotation)
+        error->all(FLERR,
+                   "Pair style concrete: rolling_beta {} / twisting_beta {} (atom types {} {}) "
+                   "resist the relative rotation of elements: they need 'rotation yes'",
+                   c.rolling_beta, c.twisting_beta, i, j);
+      if (moments || c.slip_zeta > 0.0) slot_extra = FixConcreteLinks::NX;
+    }
+  }
+  links->set_slot_extra(slot_extra);
+
   // links exist: they keep the range they were created with (the cutoff must hold them)
   if (links->links_created && links->gamma_links > 0.0 && gamma != links->gamma_links) {
     if (comm->me == 0)
@@ -578,6 +632,8 @@ double PairConcrete::init_one(int i, int j)
     normal_law.assign(nlaw, NormalLaw());
     shear_cap.assign(nlaw, ShearCap());
     reclose.assign(nlaw, 0);
+    slip_law.assign(nlaw, SlipSoftening());
+    moment_law.assign(nlaw, MomentLaw());
   }
   const Softening shape = c.softening > 1.5
       ? Softening::BILINEAR
@@ -589,6 +645,8 @@ double PairConcrete::init_one(int i, int j)
     normal_law[m] = nl;
     shear_cap[m] = sc;
     reclose[m] = c.reclose > 0.5;
+    slip_law[m] = SlipSoftening{c.slip_zeta};
+    moment_law[m] = MomentLaw{c.rolling_beta, c.rolling_eta, c.twisting_beta, c.twisting_eta};
   }
 
   // the communication cutoff must hold the longest link: its partner must be a ghost atom
@@ -736,12 +794,15 @@ double PairConcrete::eval(const double filter_weight, double *counts)
   const bool rupture_on = shear_rupture, cohesion_rated = rate_cohesion;
   double *energy_damage = links->energy_damage;
   double *energy_friction = links->energy_friction;
+  // the extra state of the slots (moments, plastic slip), when an option needs it
+  const int nx = links->slot_extra;
 
   double contacts = 0.0;
   for (int i = 0; i < nlocal; i++) {
     const int nslot = links->npartner[i];
     if (nslot == 0) continue;
     Link *block = links->links_of(i);
+    double *xblock = links->extras_of(i);
     const Vec3 xi = {x[i][0], x[i][1], x[i][2]};
     const Vec3 vi = {v[i][0], v[i][1], v[i][2]};
     const int it = type[i];
@@ -756,7 +817,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           missing_partner(i, l.partner);
         tally_link_state(counts, l.state);
         if (l.state == FixConcreteLinks::BROKEN || !advance) {
-          if (kept != k) block[kept] = l;
+          if (kept != k) links->move_slot(i, k, kept);
           kept++;
         }
         continue;
@@ -779,6 +840,11 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       const NormalLaw &normal = normal_law[law];
       const double S = interaction_surface(radius[i], radius[j]);
       const double rsum = radius[i] + radius[j];
+      double *xs = nx ? xblock + static_cast<bigint>(k) * nx : nullptr;
+      // the stiffness and cap of the shear spring at this step, which the moments scale with;
+      // let_go: the pair broke or separated, its moments are released
+      double Ks_now = 0.0, cap_now = 0.0;
+      bool let_go = false;
 
       // tangential velocity of b relative to a at the contact point, which divides the
       // centre line in the ratio of the radii
@@ -826,29 +892,47 @@ double PairConcrete::eval(const double filter_weight, double *counts)
             dissipated_damage = normal.dissipation(st.u_max, Kn, st.strength) -
                 normal.dissipation(u_max_before, Kn, strength_before);
         }
+        Ks_now = Ks;
         if (st.broken) {
           // tensile rupture: the shear spring lets go
           breaks = true;
+          let_go = true;
           dissipated_damage += shear_energy(Fs, Ks);
           Fs = {0.0, 0.0, 0.0};
         } else {
           state = st.softening ? FixConcreteLinks::SOFTENING : FixConcreteLinks::INTACT;
-          const double cohesion = cohesion_rated ? cf.c * dif : cf.c;
+          const double cohesion_intact = cohesion_rated ? cf.c * dif : cf.c;
+          // slip softening: the plastic slip so far lowers the cohesion
+          const SlipSoftening &slip = slip_law[law];
+          const double slip_damage = slip.active()
+              ? slip.damage(xs[FixConcreteLinks::X_SLIP], cohesion_intact * S, Ks)
+              : 0.0;
+          const double cohesion = cohesion_intact * (1.0 - slip_damage);
           const Vec3 trial = trial_shear(Fs, n, dt_shear * vt, Ks);
+          const double trial2 = dot(trial, trial);
           // the paper's cap unless an option of the cap applies to this link
           const ShearCap &shear = shear_cap[law];
           const double damage = shear.damage(normal, st, Kn);
           const double cap = shear.sigma_sat > 0.0 || damage > 0.0
-              ? shear.cap_for_trial(cohesion, S, N, damage, dot(trial, trial))
+              ? shear.cap_for_trial(cohesion, S, N, damage, trial2)
               : link_shear_cap(cohesion, S, N, shear.tan_phi);
-          if (rupture_on && advance && shear_reaches_cap(trial, cap)) {
+          bool rupture = rupture_on && advance && shear_reaches_cap(trial, cap);
+          if (rupture && slip.active()) {
+            // the link slips; it breaks once its cohesion is gone
+            double &s = xs[FixConcreteLinks::X_SLIP];
+            s += SlipSoftening::slip_increment(trial2, cap, Ks);
+            rupture = slip.damage(s, cohesion_intact * S, Ks) >= 1.0;
+          }
+          if (rupture) {
             // shear rupture: the link's elastic energy is released, a contact takes over
             breaks = true;
+            let_go = true;
             dissipated_damage += 0.5 * N * u + shear_energy(trial, Ks);
             Fs = {0.0, 0.0, 0.0};
           } else {
             Fs = cap_shear(trial, cap, Ks, dissipated_friction);
             if (EVFLAG) energy = 0.5 * N * u + shear_energy(Fs, Ks);
+            cap_now = cap;
           }
         }
         if (breaks) state = FixConcreteLinks::BROKEN;
@@ -861,6 +945,10 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         const double Kn = kn_scale[it][jt] * S / Dref;
         const double Ks = ratio[it][jt] * Kn;
         N = contact_normal_force(D, Dref, Kn);
+        if (!breaks) {
+          Ks_now = Ks;
+          let_go = N == 0.0;
+        }
         if (N == 0.0) {
           dissipated_friction += shear_energy(Fs, Ks);
           Fs = {0.0, 0.0, 0.0};    // separated: the shear history resets
@@ -868,10 +956,12 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         } else {
           const Vec3 trial = trial_shear(Fs, n, dt_shear * vt, Ks);
           double released;
-          Fs = cap_shear(trial, contact_shear_cap(N, tan_phi_c[it][jt]), Ks, released);
+          const double cap = contact_shear_cap(N, tan_phi_c[it][jt]);
+          Fs = cap_shear(trial, cap, Ks, released);
           dissipated_friction += released;
           if (EVFLAG || breaks) energy = 0.5 * N * (D - Dref) + shear_energy(Fs, Ks);
           contacts += 1.0;
+          if (!breaks) cap_now = cap;
         }
         // a link that broke this step hands over to a contact that may hold energy
         if (breaks) dissipated_damage -= energy;
@@ -886,13 +976,47 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       f[j][1] += fb.y;
       f[j][2] += fb.z;
       if (ROTATION) {
-        const Vec3 t = cross(n, Fs);
-        torque[i][0] -= la * t.x;
-        torque[i][1] -= la * t.y;
-        torque[i][2] -= la * t.z;
-        torque[j][0] -= lb * t.x;
-        torque[j][1] -= lb * t.y;
-        torque[j][2] -= lb * t.z;
+        Vec3 ti = -la * cross(n, Fs), tj = -lb * cross(n, Fs);
+        const MomentLaw &moment = moment_law[law];
+        if (xs && moment.active()) {
+          // rolling and twisting resistance: a couple on b (and its opposite on a) against
+          // their relative rotation, released when the pair lets go
+          Vec3 Mr = {xs[FixConcreteLinks::X_ROLL], xs[FixConcreteLinks::X_ROLL + 1],
+                     xs[FixConcreteLinks::X_ROLL + 2]};
+          double Mt = xs[FixConcreteLinks::X_TWIST];
+          const double Rm = MomentLaw::radius(radius[i], radius[j]);
+          if (!let_go) {
+            const Vec3 dtheta = dt_shear *
+                (Vec3{omega[j][0], omega[j][1], omega[j][2]} -
+                 Vec3{omega[i][0], omega[i][1], omega[i][2]});
+            moment.update(Mr, Mt, n, dtheta, Ks_now, Rm, cap_now, dissipated_friction);
+            if (EVFLAG) energy += moment.energy(Mr, Mt, Ks_now, Rm);
+          } else {
+            // broken this step, or a contact that opened: the springs' energy is released
+            const double released = moment.energy(Mr, Mt, Ks_now, Rm);
+            if (breaks)
+              dissipated_damage += released;
+            else
+              dissipated_friction += released;
+            Mr = {0.0, 0.0, 0.0};
+            Mt = 0.0;
+          }
+          const Vec3 M = Mr + Mt * n;
+          ti = ti - M;
+          tj = tj + M;
+          if (advance) {
+            xs[FixConcreteLinks::X_ROLL] = Mr.x;
+            xs[FixConcreteLinks::X_ROLL + 1] = Mr.y;
+            xs[FixConcreteLinks::X_ROLL + 2] = Mr.z;
+            xs[FixConcreteLinks::X_TWIST] = Mt;
+          }
+        }
+        torque[i][0] += ti.x;
+        torque[i][1] += ti.y;
+        torque[i][2] += ti.z;
+        torque[j][0] += tj.x;
+        torque[j][1] += tj.y;
+        torque[j][2] += tj.z;
       }
       // tallied as with newton on: the partner's share returns by reverse communication
       if (EVFLAG)
@@ -918,7 +1042,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         l.edot = edot;
       l.strength = st.strength;
       l.state = state;
-      if (kept != k) block[kept] = l;
+      if (kept != k) links->move_slot(i, k, kept);
       kept++;
     }
     links->npartner[i] = kept;
@@ -1121,8 +1245,12 @@ void PairConcrete::estimate_critical_timestep()
       double ki = MAX(Kn, Ks), kj = ki;
       if (rotation) {
         const double la = D * radius[i] / rsum, lb = D - la;
-        ki += ROTATIONAL_WEIGHT * Ks * (la * la) / (radius[i] * radius[i]);
-        kj += ROTATIONAL_WEIGHT * Ks * (lb * lb) / (radius[j] * radius[j]);
+        // a rolling or twisting spring K turns each element like 2.5 K / R^2
+        const MomentLaw &moment = moment_law[it * ntypes1 + jt];
+        const double Rm = MomentLaw::radius(radius[i], radius[j]);
+        const double Km = MAX(moment.beta_r, moment.beta_t) * Ks * Rm * Rm;
+        ki += ROTATIONAL_WEIGHT * (Ks * (la * la) + Km) / (radius[i] * radius[i]);
+        kj += ROTATIONAL_WEIGHT * (Ks * (lb * lb) + Km) / (radius[j] * radius[j]);
       }
       stiffness[i] += ki;
       stiffness[j] += kj;

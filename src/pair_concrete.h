@@ -63,12 +63,14 @@ class PairConcrete : public Pair {
   // the coefficients of one type pair, as the user gave them (SI units, angles in degrees)
   // and the options of the link law beyond the paper (softening 0 linear, 1 exponential,
   // 2 bilinear with knee_force and knee_zeta;
-  // cohesion_damage, reclose 0|1; sigma_sat in Pa, 0: off) and the conditions of the
+  // cohesion_damage, reclose 0|1; sigma_sat in Pa, 0: off; slip_zeta, the rolling and
+  // twisting resistance's beta and eta, 0: off) and the conditions of the
   // calibration the values come from (gamma, shear_rupture, rotation: < 0 not stated;
   // links_per_element: 0 not stated)
   struct Coeffs {
     double E, nu, alpha, beta, chi, T, c, phi_i, phi_c, zeta;
     double softening, cohesion_damage, reclose, sigma_sat, knee_force, knee_zeta;
+    double slip_zeta, rolling_beta, rolling_eta, twisting_beta, twisting_eta;
     double gamma, shear_rupture, rotation, links_per_element;
   };
 
@@ -95,7 +97,10 @@ class PairConcrete : public Pair {
   std::vector<ConcreteDEM::NormalLaw> normal_law;
   std::vector<ConcreteDEM::ShearCap> shear_cap;
   std::vector<char> reclose;
-  int ntypes1;    // ntypes + 1
+  std::vector<ConcreteDEM::SlipSoftening> slip_law;
+  std::vector<ConcreteDEM::MomentLaw> moment_law;
+  int slot_extra;    // doubles of state per slot beyond the Link (moments, slip): 0 when off
+  int ntypes1;       // ntypes + 1
 
   int rotation;          // 1: spin terms in the contact-point velocity, torques
   double maxrad;         // largest radius of all atoms at init

@@ -109,6 +109,23 @@ VARIANTS = {
     "rot-z30-cds-rc": ("free rotations, linear zeta 30, c (1 - D_s), re-closing",
                        dict(rotation="yes"), "cohesion_damage secant reclose yes",
                        {"zeta": 30}),
+    "rot-sr-slip10": ("shear rupture after a slip of 10 u_s (slip_zeta 10), free rotations",
+                      dict(rotation="yes", shear_rupture="yes"), "slip_zeta 10", {}),
+    "rot-bl-k2-cd-rc-sr-slip10": ("rot-bl-k2-cd-rc with shear rupture after a slip of 10 u_s",
+                                  dict(rotation="yes", shear_rupture="yes"),
+                                  "softening bilinear knee_force 0.25 knee_zeta 2 "
+                                  "cohesion_damage yes reclose yes slip_zeta 10", {"zeta": 30}),
+    "rot-bl-k2-cd-rc-sr-slip30": ("rot-bl-k2-cd-rc with shear rupture after a slip of 30 u_s",
+                                  dict(rotation="yes", shear_rupture="yes"),
+                                  "softening bilinear knee_force 0.25 knee_zeta 2 "
+                                  "cohesion_damage yes reclose yes slip_zeta 30", {"zeta": 30}),
+    "rot-bl-k2-cd-rc-rr": ("rot-bl-k2-cd-rc with rolling and twisting resistance (beta 1, eta 1)",
+                           dict(rotation="yes"), "softening bilinear knee_force 0.25 knee_zeta 2 "
+                           "cohesion_damage yes reclose yes rolling_beta 1 rolling_eta 1 "
+                           "twisting_beta 1 twisting_eta 1", {"zeta": 30}),
+    "rot-rr": ("the paper's law, free rotations with rolling and twisting resistance "
+               "(beta 1, eta 1)", dict(rotation="yes"), "rolling_beta 1 rolling_eta 1 "
+               "twisting_beta 1 twisting_eta 1", {}),
     "bl-rc": ("rotations inhibited, bilinear (0.2 T S at 2 u_e, zero at 31 u_e), re-closing", {},
               "softening bilinear knee_force 0.2 knee_zeta 1 reclose yes", {"zeta": 30}),
 }

@@ -427,3 +427,104 @@ TEST(ShearCapOptions, CapForATrialForceChangesNoOutcome)
   EXPECT_NEAR((ShearCap{t, true, 0.0, true}.damage(law, st, Kn)), 0.75, 1e-12);
   EXPECT_EQ((ShearCap{t, true, 0.0}.damage(law, LinkNormalState{}, Kn)), 0.0);
 }
+
+TEST(SlipSoftening, CohesionFallsLinearlyOverTheSlipLength)
+{
+  const SlipSoftening slip{10.0};
+  const double cS = 20.0, Ks = 4.0e6;    // u_s = c S / Ks = 5e-6 m
+  const double sf = 10.0 * 5.0e-6;
+  EXPECT_NEAR(slip.slip_length(cS, Ks), sf, 1e-18);
+  EXPECT_EQ(slip.damage(0.0, cS, Ks), 0.0);
+  EXPECT_NEAR(slip.damage(0.25 * sf, cS, Ks), 0.25, 1e-12);
+  EXPECT_EQ(slip.damage(sf, cS, Ks), 1.0);
+  EXPECT_EQ(slip.damage(2.0 * sf, cS, Ks), 1.0);
+  // off: brittle, and no cohesion means no slip length (the cohesion is gone at once)
+  EXPECT_FALSE(SlipSoftening{}.active());
+  EXPECT_EQ(slip.damage(0.0, 0.0, Ks), 1.0);
+  // the plastic slip of a return to the cap: the excess force over Ks, none below the cap,
+  // the whole trial force where the cap is not positive
+  EXPECT_NEAR(SlipSoftening::slip_increment(30.0 * 30.0, 20.0, Ks), 10.0 / Ks, 1e-18);
+  EXPECT_EQ(SlipSoftening::slip_increment(10.0 * 10.0, 20.0, Ks), 0.0);
+  EXPECT_NEAR(SlipSoftening::slip_increment(30.0 * 30.0, -5.0, Ks), 30.0 / Ks, 1e-18);
+  // with the tensile damage of cohesion_damage: c (1 - D)(1 - D_slip)
+  EXPECT_NEAR(combined_damage(0.5, 0.25), 1.0 - 0.5 * 0.75, 1e-15);
+  EXPECT_EQ(combined_damage(0.0, 0.0), 0.0);
+}
+
+TEST(SlipSoftening, AConstantSlipRateBreaksTheLinkAtTheSlipLength)
+{
+  // a link sheared at a constant rate: elastic to c S, then plastic slip at a cap that falls
+  // as c S (1 - s / s_f); the cohesion is gone when the plastic slip reaches s_f, i.e. at a
+  // total displacement u_s + s_f (u_s of the elastic rise; the elastic unloading on the way
+  // down is overtaken by the slip, whose increment is the excess over the cap)
+  const SlipSoftening slip{10.0};
+  const double cS = 20.0, Ks = 4.0e6, us = cS / Ks, sf = slip.slip_length(cS, Ks);
+  const double du = us / 1000.0;
+  double F = 0.0, s = 0.0, u = 0.0;
+  while (slip.damage(s, cS, Ks) < 1.0 && u < 100.0 * us) {
+    u += du;
+    const double trial = F + Ks * du;
+    const double cap = cS * (1.0 - slip.damage(s, cS, Ks));
+    if (trial >= cap) {
+      s += SlipSoftening::slip_increment(trial * trial, cap, Ks);
+      F = cap;
+    } else {
+      F = trial;
+    }
+  }
+  // the plastic slip is the displacement beyond the elastic part F / Ks: at rupture u = s_f
+  // + (what the spring held, which goes to zero): u within a few increments of s_f + F/Ks
+  EXPECT_NEAR(s, sf, 2.0 * du);
+  EXPECT_NEAR(u, sf + F / Ks, 3.0 * du);
+  EXPECT_LT(u, sf + us);
+}
+
+TEST(MomentLaw, ElasticRollingAndTwistingThenTheirCaps)
+{
+  const MomentLaw law{2.0, 0.5, 1.0, 0.25};
+  const double Ks = 1.0e6, R = MomentLaw::radius(2e-3, 2e-3);    // R = 1 mm
+  EXPECT_NEAR(R, 1e-3, 1e-15);
+  const double Kr = 2.0 * Ks * R * R, Kt = 1.0 * Ks * R * R;
+  const Vec3 n = {0.0, 0.0, 1.0};
+  Vec3 Mr = {0.0, 0.0, 0.0};
+  double Mt = 0.0, dissipated = 0.0;
+  // a small relative rotation about x (rolling) and z (twisting): elastic, against it
+  const double F_cap = 100.0;
+  law.update(Mr, Mt, n, {1e-3, 0.0, 2e-3}, Ks, R, F_cap, dissipated);
+  EXPECT_NEAR(Mr.x, -Kr * 1e-3, 1e-15);
+  EXPECT_EQ(Mr.z, 0.0);
+  EXPECT_NEAR(Mt, -Kt * 2e-3, 1e-15);
+  EXPECT_EQ(dissipated, 0.0);
+  EXPECT_NEAR(law.energy(Mr, Mt, Ks, R), 0.5 * Kr * 1e-6 + 0.5 * Kt * 4e-6, 1e-18);
+  // far beyond: the moments stay at eta R F_cap, the excess energy is released
+  const double e_before = law.energy(Mr, Mt, Ks, R);
+  law.update(Mr, Mt, n, {1.0, 0.0, 1.0}, Ks, R, F_cap, dissipated);
+  EXPECT_NEAR(norm(Mr), 0.5 * R * F_cap, 1e-15);
+  EXPECT_LT(Mr.x, 0.0);
+  EXPECT_NEAR(Mt, -0.25 * R * F_cap, 1e-15);
+  const double trial_r = Kr * (1e-3 + 1.0), trial_t = Kt * (2e-3 + 1.0);
+  const double released =
+      0.5 * (trial_r * trial_r - Mr.x * Mr.x) / Kr + 0.5 * (trial_t * trial_t - Mt * Mt) / Kt;
+  EXPECT_NEAR(dissipated, released, 1e-12 * released);
+  EXPECT_GT(dissipated, e_before);
+  // a cap of zero (a contact that carries no load): no moment
+  law.update(Mr, Mt, n, {0.0, 0.0, 0.0}, Ks, R, 0.0, dissipated);
+  EXPECT_EQ(norm(Mr), 0.0);
+  EXPECT_EQ(Mt, 0.0);
+}
+
+TEST(MomentLaw, TheRollingMomentTurnsWithThePair)
+{
+  // a stored rolling moment keeps its magnitude and stays normal to the centre line when the
+  // pair turns, as the shear force does; the twisting moment is a scalar along n
+  const MomentLaw law{1.0, 10.0, 0.0, 0.0};
+  Vec3 Mr = {0.0, 3.0, 0.0};    // normal to the old n = x
+  double Mt = 0.0, dissipated = 0.0;
+  const Vec3 n = {std::sqrt(0.5), std::sqrt(0.5), 0.0};
+  law.update(Mr, Mt, n, {0.0, 0.0, 0.0}, 1.0e6, 1e-3, 1.0e6, dissipated);
+  EXPECT_NEAR(dot(Mr, n), 0.0, 1e-15);
+  EXPECT_NEAR(norm(Mr), 3.0, 1e-12);
+  EXPECT_EQ(Mt, 0.0);    // no twisting spring
+  EXPECT_FALSE((MomentLaw{}.active()));
+  EXPECT_TRUE((MomentLaw{0.0, 0.0, 1.0, 1.0}.active()));
+}

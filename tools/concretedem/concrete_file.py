@@ -14,7 +14,9 @@ KEYWORDS = ("E", "nu", "alpha", "beta", "chi", "T", "c", "phi_i", "phi_c", "zeta
 LAW_OPTIONS = {"softening": ("linear", "exponential", "bilinear"),
                "cohesion_damage": ("yes", "no", "secant"), "reclose": ("yes", "no"),
                "sigma_sat": None,
-               "knee_force": None, "knee_zeta": None}
+               "knee_force": None, "knee_zeta": None, "slip_zeta": None,
+               "rolling_beta": None, "rolling_eta": None, "twisting_beta": None,
+               "twisting_eta": None}
 # conditions of the calibration, checked by the pair style
 CONDITIONS = {"gamma": None, "shear_rupture": ("yes", "no"), "rotation": ("yes", "no"),
               "links_per_element": None}
