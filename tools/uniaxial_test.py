@@ -9,7 +9,11 @@ wave (concretedem.wave, as tools/wave_speed.py).
 
 The test (platens, faces, gauge) is the one of the file's 'test:' header line, or, for files
 without one (calibrated before it existed), platens one largest diameter thick, held, strain
-from the platens; --platen-layer, --lateral, --gauge override it.
+from the platens; --platen-layer, --lateral, --gauge override it. --face wall replaces the
+platen layers by rigid faces in contact with the specimen (in.uniaxial -var face wall, fix
+platen ... face wall), with the Coulomb friction --friction MU (or, without it, the limits
+of --lateral: held = infinite, free = none); a wall face pushes only, so with it the tension
+tests are not run.
 
 The strength tests run until the stress has fallen below 80 % of its peak, within a strain
 window scaled by the expected strengths: the targets of the file's header, else --E, --ft,
@@ -63,6 +67,12 @@ def main(argv=None):
                    help="the platens' faces (default: the file's test)")
     p.add_argument("--gauge", choices=["platens", "inner"],
                    help="the axial strain (default: the file's test)")
+    p.add_argument("--face", choices=["layer", "wall"], default="layer",
+                   help="layer: the platens are layers of the specimen's elements; wall: rigid "
+                        "faces in contact (compression only)")
+    p.add_argument("--friction", type=float, default=None,
+                   help="Coulomb friction coefficient of wall faces (default: the limit of "
+                        "--lateral, held = infinite, free = none)")
     p.add_argument("--wave-speed", action="store_true",
                    help="also the step-wave test (fronts beside sqrt(E/rho) and the P wave)")
     p.add_argument("--dt-fraction", type=float, default=None,
@@ -111,7 +121,11 @@ def run(p, a):
         a.strain_rate = header["strain_rate"] or 1.0
     layer, lateral, gauge = header["loading"] or (HELD_THICK.platen_layer, HELD_THICK.lateral,
                                                   HELD_THICK.gauge)
-    loading = Loading(a.platen_layer or layer, a.lateral or lateral, a.gauge or gauge)
+    try:
+        loading = Loading(a.platen_layer or layer, a.lateral or lateral, a.gauge or gauge,
+                          face=a.face, friction=a.friction)
+    except ValueError as e:
+        p.error(str(e))
     print(f"test: {loading.describe()}", flush=True)
     work = Path(a.workdir)
     if a.dt_fraction is None:
@@ -168,18 +182,24 @@ def run(p, a):
                                 **common)
         return call
 
-    # the longest tests first, so that --jobs 2 keeps both cores busy
-    calls = [test(mode, rate) for rate in rates for mode in ("compression", "tension")]
+    # the longest tests first, so that --jobs 2 keeps both cores busy; a wall face pushes
+    # only: no tension test
+    modes = ("compression",) if loading.face == "wall" else ("compression", "tension")
+    if loading.face == "wall":
+        print("tension: not run (wall faces push only)", flush=True)
+    calls = [test(mode, rate) for rate in rates for mode in modes]
     curves = run_parallel(calls, a.jobs)
     for m, rate in enumerate(rates):
-        c, t = curves[2 * m:2 * m + 2]
-        ft, at_t = t.peak()
-        fc, at_c = c.peak()
-        late = [name for name, curve in (("tension", t), ("compression", c))
-                if not curve.past_peak()]
-        print(f"rate {rate:g} 1/s: ft = {ft:.4g} Pa at strain {at_t:.3g}, fc = {fc:.4g} Pa at "
-              f"strain {at_c:.3g}" + (f" (no peak within the {', '.join(late)} test)" if late
-                                      else ""), flush=True)
+        measured = dict(zip(modes, curves[len(modes) * m:len(modes) * (m + 1)]))
+        parts = []
+        for mode, key in (("tension", "ft"), ("compression", "fc")):
+            if mode in measured:
+                value, at = measured[mode].peak()
+                parts.append(f"{key} = {value:.4g} Pa at strain {at:.3g}")
+        late = [mode for mode in ("tension", "compression")
+                if mode in measured and not measured[mode].past_peak()]
+        print(f"rate {rate:g} 1/s: " + ", ".join(parts)
+              + (f" (no peak within the {', '.join(late)} test)" if late else ""), flush=True)
     return 0
 
 

@@ -1,6 +1,7 @@
 """Quasi-static uniaxial tests through build/lmp (examples/calibration/in.uniaxial) and what
 they measure: Young's modulus, Poisson ratio, peak stress."""
 
+import math
 import os
 import shutil
 import subprocess
@@ -31,14 +32,19 @@ class Specimen:
 @dataclass(frozen=True)
 class Loading:
     """How a uniaxial test loads and measures the specimen (in.uniaxial's platen_layer,
-    lateral and gauge): platens of platen_layer largest radii at each face, held or free
-    (lubricated) across the axis, axial strain from the platens' displacements over the full
-    length ("platens") or over the inner gauge between two slices at one quarter and three
-    quarters of the height ("inner"). The default is the test of the shipped files."""
+    lateral, gauge, face and friction): platens of platen_layer largest radii at each face,
+    held or free (lubricated) across the axis (face "layer"), or rigid planes in contact with
+    the specimen (face "wall": push-only, Coulomb friction `friction`, or, with friction None,
+    the limits of lateral: held = infinite, free = none); axial strain from the platens'
+    displacements over the full length ("platens") or over the inner gauge between two slices
+    at one quarter and three quarters of the height ("inner"). The default is the test of the
+    shipped files."""
 
     platen_layer: float = 2.0
     lateral: str = "held"
     gauge: str = "platens"
+    face: str = "layer"
+    friction: float = None
 
     def __post_init__(self):
         if self.lateral not in ("held", "free"):
@@ -47,20 +53,45 @@ class Loading:
             raise ValueError(f"gauge '{self.gauge}' must be 'platens' or 'inner'")
         if not self.platen_layer > 0:
             raise ValueError(f"platen_layer {self.platen_layer} must be > 0 (largest radii)")
+        if self.face not in ("layer", "wall"):
+            raise ValueError(f"face '{self.face}' must be 'layer' or 'wall'")
+        if self.friction is not None:
+            if self.face != "wall":
+                raise ValueError(f"friction {self.friction}: a friction coefficient needs "
+                                 "face 'wall' (layer faces: lateral held or free)")
+            if not self.friction >= 0 or math.isinf(self.friction):
+                raise ValueError(f"friction {self.friction} must be a finite number >= 0 "
+                                 "(infinite friction: lateral 'held')")
 
     def describe(self):
         """One line for headers and progress: the boundary condition and the gauge."""
+        gauge = ("axial strain from the platens over the full length" if self.gauge == "platens"
+                 else "axial strain over the inner gauge (slices at 1/4 and 3/4 of the height)")
+        if self.face == "wall":
+            mu = self.friction_coefficient()
+            friction = ("infinite friction (never slips)" if math.isinf(mu) else
+                        "no friction" if mu == 0 else f"friction {mu:g}")
+            return f"rigid wall faces in contact, {friction}; {gauge}"
         layer = {2.0: "one largest diameter", 1.0: "one largest radius"}.get(
             float(self.platen_layer), f"{self.platen_layer:g} largest radii")
         faces = "held across the axis" if self.lateral == "held" else \
             "free across the axis (lubricated)"
-        gauge = ("axial strain from the platens over the full length" if self.gauge == "platens"
-                 else "axial strain over the inner gauge (slices at 1/4 and 3/4 of the height)")
         return f"platens {layer} thick, {faces}; {gauge}"
 
+    def friction_coefficient(self):
+        """The wall faces' Coulomb coefficient: friction, else inf (held) or 0 (free)."""
+        if self.friction is not None:
+            return float(self.friction)
+        return math.inf if self.lateral == "held" else 0.0
+
     def variables(self):
-        return {"platen_layer": repr(float(self.platen_layer)), "lateral": self.lateral,
-                "gauge": self.gauge}
+        v = {"platen_layer": repr(float(self.platen_layer)), "lateral": self.lateral,
+             "gauge": self.gauge}
+        if self.face != "layer":
+            v["face"] = self.face
+        if self.friction is not None:
+            v["friction"] = repr(float(self.friction))
+        return v
 
 
 # the test of the shipped files, and a uniaxial-stress test (SPEC Section 7)
