@@ -42,6 +42,7 @@ import numpy as np
 from . import shpb
 from .concrete_file import read_header
 from .errors import InputError
+from .faces import FaceCondition
 from .lammpsio import read_ave_time, read_dump
 
 PLATEAU_FROM = 0.5
@@ -200,15 +201,9 @@ def rate_spread(curves, fraction=PLATEAU_FROM, key="edot"):
 
 def faces_label(info):
     """How the run's faces met the specimen: 'layer held', 'layer free', 'wall mu 0.1', 'wall
-    inf' (held wall faces), 'wall 0' (free); 'layer held' for runs that do not say."""
-    face = str(info.get("face", "layer"))
-    lateral = str(info.get("lateral", "held"))
-    friction = float(info.get("friction", -1))
-    if face == "wall":
-        if friction >= 0:
-            return f"wall mu {friction:g}"
-        return "wall mu inf" if lateral == "held" else "wall mu 0"
-    return f"layer {lateral}"
+    mu inf' (held wall faces), 'wall mu 0' (free); 'layer held' for runs that do not say
+    (concretedem.faces)."""
+    return FaceCondition.of_run(info).label()
 
 
 def out_of_equilibrium(curves, limit=None):

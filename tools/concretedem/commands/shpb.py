@@ -13,16 +13,24 @@ file) and writes, with PREFIX = --prefix:
     PREFIX_damage.png          axial cuts coloured by damage at sigma = 50 MPa and at the peak
                                (the paper's Fig. 8), for the --maps runs
     PREFIX_results.csv, .md    the results table (one row per run)
+    PREFIX_reference.csv, .md  with --reference: peak / fc_ref against the plateau strain
+                               rate for each face condition, beside peak / fc
+    PREFIX_dif_reference.png   with --reference: peak / fc_ref against the plateau strain
+                               rate, one series per face condition
     RUN.curves.csv             per run: t, sigma, edot, strain, R, equilibrium, strain over
                                the deformable length
 
 The static strength fc is the one measured on the assembly as recorded in the header of the
 run's parameter file (--fc-source target: the target fc; --fc PA: a given value). The plateau
 strain rate is the mean of Eq. 7's edot from the first time sigma reaches half its peak to the
-peak (doc/tools.md).
+peak (doc/tools.md). A quasi-static reference fc_ref is the strength of the same specimen
+tested quasi-statically between the same faces (tools/shpb_reference.py measures them); each
+run's DIF against it is peak / fc_ref of its own face condition (layer-held, layer-free,
+wall-MU, wall-inf, wall-0).
 
     cdem shpb ms2b_inertia ms3b_inertia ms5b_inertia
     cdem shpb ms2b_inertia ms2b_rate --maps ms2b_inertia ms2b_rate --prefix rate
+    cdem shpb ms2b_inertia ms2b_inertia_wall_f0.1 --reference references.csv
 """
 
 from pathlib import Path
@@ -31,6 +39,8 @@ import numpy as np
 
 from .. import figures, shpb, shpb_lab
 from ..cli import add_command
+from ..faces import FaceCondition
+from ..shpb_reference import dif_table_rows, parse_references, write_dif_table
 from ..damage import on_cut
 from ..errors import InputError
 
@@ -47,10 +57,13 @@ def register(subparsers):
                                             "the header of the runs' parameter file)")
     p.add_argument("--fc-source", choices=["measured", "target"], default="measured",
                    help="which fc of the parameter file's header")
-    p.add_argument("--reference", type=float, metavar="PA",
+    p.add_argument("--reference", action="append", metavar="PA|FACE=PA|FILE",
                    help="the strength of a quasi-static test of the same specimen with the "
-                        "same faces (Pa): a line in the stress-strain figure and the DIF "
-                        "against it in the table (default: none)")
+                        "same faces: PA for every run, FACE=PA for the runs with those faces "
+                        "(layer-held, layer-free, wall-MU, wall-inf, wall-0; e.g. "
+                        "wall-0.1=160e6), or FILE, the references.csv of "
+                        "tools/shpb_reference.py; repeatable. A line in the stress-strain "
+                        "figure, the DIF against it in the tables (default: none)")
     p.add_argument("--experiment", nargs="+", metavar="FILE[=LABEL]", default=[],
                    help="experimental stress-strain curves to draw beside the runs: rows "
                         "'strain stress' (MPa), comma- or blank-separated, '#' comments "
@@ -87,7 +100,16 @@ def run(args):
     if len(set(names)) != len(names):
         raise InputError(f"a run is given twice: {' '.join(names)}")
     fc, fc_source = static_strength(args, runs)
-    rows = [shpb_lab.results_row(r, fc, args.reference) for r in runs]
+    references = parse_references(args.reference)
+    rows = [shpb_lab.results_row(r, fc, references.for_run(r.info)) for r in runs]
+    for r, row in zip(runs, rows):
+        row["reference_peak"] = references.peak_of_run(r.info)
+    if references:
+        missing = [r for r, row in zip(runs, rows) if row["reference"] is None]
+        if missing:
+            faces = sorted({FaceCondition.of_run(r.info).name for r in missing})
+            print(f"no quasi-static reference for the faces {', '.join(faces)} (runs "
+                  f"{', '.join(r.name for r in missing)}): no DIF against a reference for them")
     experiments = []
     for item in args.experiment:
         file, _, name = item.partition("=")
@@ -99,7 +121,10 @@ def run(args):
               f"{row['deformable_length']:.4g} mm; {row['t_peak']:.3g} us), plateau strain "
               f"rate {row['plateau_rate']:.4g} 1/s ({row['edot_min']:.4g} to "
               f"{row['edot_max']:.4g}, spread {row['rate_spread']:.3g} %), DIF "
-              f"{row['dif']:.3f} (CEB {row['dif_ceb']:.3f}); faces {row['faces']}, "
+              f"{row['dif']:.3f} (CEB {row['dif_ceb']:.3f})"
+              + (f", against the reference {row['reference']:.5g} MPa "
+                 f"{row['dif_reference']:.3f}" if row["reference"] is not None else "")
+              + f"; faces {row['faces']}, "
               f"equilibrium at the peak {row['equilibrium_peak']:.3g} %"
               + (" OUT OF EQUILIBRIUM at the peak (over 5 %)"
                  if row["equilibrium_flag"] == "yes" else ""))
@@ -115,9 +140,18 @@ def run(args):
                + ", ".join(f"{r.name}.info" for r in runs) + ".")
     shpb_lab.write_table_csv(f"{out}_results.csv", rows)
     shpb_lab.write_table_markdown(f"{out}_results.md", rows, [comment])
-    written = [f"{out}_results.csv", f"{out}_results.md",
-               stress_strain_figure(runs, f"{out}_stress_strain.png", fc, args.reference,
-                                    experiments),
+    used = {row["faces"]: 1e6 * row["reference"] for row in rows
+            if row["reference"] is not None}
+    written = [f"{out}_results.csv", f"{out}_results.md"]
+    if used:
+        write_dif_table(f"{out}_reference.csv", f"{out}_reference.md", rows, [
+            f"fc = {fc / 1e6:.4g} MPa ({fc_source}); fc_ref: the strength of the same "
+            "specimen tested quasi-statically between the same faces; plateau strain rate: "
+            f"the mean of Eq. 7 from sigma = {shpb_lab.PLATEAU_FROM:g} x peak to the peak. "
+            "Written by cdem shpb from " + ", ".join(f"{r.name}.info" for r in runs) + "."])
+        written += [f"{out}_reference.csv", f"{out}_reference.md",
+                    dif_reference_figure(rows, f"{out}_dif_reference.png")]
+    written += [stress_strain_figure(runs, f"{out}_stress_strain.png", fc, used, experiments),
                history_figure(runs, f"{out}_history.png"),
                dif_figure(runs, rows, fc, fc_source, f"{out}_dif.png",
                           shpb_lab.read_dif_band(args.dif_band) if args.dif_band else None),
@@ -197,8 +231,8 @@ def stress_strain_axes(runs, fc=None, reference=None, experiments=()):
     """The stress-strain figure: (fig, ax). Each run solid where the specimen is in
     equilibrium and dotted (gid 'LABEL, out of equilibrium', no legend entry of its own: the
     title says it) where it is not; its peak marked;
-    horizontal lines at fc and at the quasi-static reference if given; experimental curves
-    (label, strain, stress in Pa) in black."""
+    horizontal lines at fc and at the quasi-static references if given (a value in Pa, or a
+    dict faces label -> Pa); experimental curves (label, strain, stress in Pa) in black."""
     plt = figures.pyplot()
     fig, ax = plt.subplots(figsize=(6, 4.2))
     top = 0.0
@@ -223,10 +257,14 @@ def stress_strain_axes(runs, fc=None, reference=None, experiments=()):
     if fc is not None:
         ax.axhline(1e-6 * fc, color="0.35", ls="--", lw=0.9, label=f"fc = {fc / 1e6:.4g} MPa")
         top = max(top, 1e-6 * fc)
-    if reference is not None:
-        ax.axhline(1e-6 * reference, color="tab:red", ls="-.", lw=0.9,
-                   label=f"quasi-static reference {reference / 1e6:.4g} MPa")
-        top = max(top, 1e-6 * reference)
+    if reference is not None and not isinstance(reference, dict):
+        reference = {"": reference}
+    styles = ("-.", (0, (5, 2, 1, 2, 1, 2)), (0, (1, 1)), (0, (8, 2)))
+    for n, (faces, value) in enumerate(sorted((reference or {}).items(), key=lambda kv: kv[1])):
+        where = f" ({faces})" if faces else ""
+        ax.axhline(1e-6 * value, color="tab:red", ls=styles[n % len(styles)], lw=0.9,
+                   label=f"quasi-static reference{where} {value / 1e6:.4g} MPa")
+        top = max(top, 1e-6 * value)
     ax.set_ylim(0.0, 1.08 * top if top > 0 else 1.0)
     ax.set_xlim(left=0.0)
     ax.set_xlabel("axial strain, Eq. 7 integrated (-)")
@@ -306,6 +344,37 @@ def dif_axes(runs, rows, fc, fc_source, band=None):
     ax.set_title(f"dynamic increase factor, fc = {fc / 1e6:.4g} MPa ({fc_source})", fontsize=9)
     ax.legend(fontsize=7)
     ax.grid(True, which="both", alpha=0.3)
+    fig.tight_layout()
+    return fig, ax
+
+
+def dif_reference_figure(rows, path):
+    fig, _ = dif_reference_axes(rows)
+    return figures.save(fig, path)
+
+
+def dif_reference_axes(rows):
+    """The figure (fig, ax) of peak / fc_ref against the plateau strain rate: one series per
+    face condition (the rows with a reference), joined in order of rate."""
+    plt = figures.pyplot()
+    fig, ax = plt.subplots(figsize=(6, 4.2))
+    chosen = dif_table_rows(rows)
+    groups = {}
+    for row in chosen:
+        groups.setdefault(row["faces"], []).append(row)
+    for faces, group in groups.items():
+        ax.plot([r["plateau_rate"] for r in group], [r["dif_reference"] for r in group],
+                "o-", ms=5, lw=1.1,
+                label=f"{faces}: fc_ref = {group[0]['reference']:.4g} MPa")
+    ax.axhline(1.0, color="0.6", lw=0.8)
+    ax.margins(x=0.1)
+    ax.set_ylim(0.0, 1.15 * max([1.0] + [r["dif_reference"] for r in chosen]))
+    ax.set_xlabel("strain rate (1/s): plateau of Eq. 7")
+    ax.set_ylabel("peak stress / fc_ref (-)")
+    ax.set_title("SHPB peak against the quasi-static test of the same specimen with the same "
+                 "faces", fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(True, alpha=0.3)
     fig.tight_layout()
     return fig, ax
 
