@@ -176,7 +176,9 @@ def test_cdem_shpb_gives_each_run_the_dif_against_the_reference_of_its_faces(run
         assert float(r["peak / fc_ref"]) == pytest.approx(SIGMA_P / 1e6 / ref, abs=2e-3)
         assert float(r["peak / fc"]) == pytest.approx(SIGMA_P / FC_MEASURED, abs=2e-3)
         assert float(r["plateau strain rate (1/s)"]) == pytest.approx(plateau, rel=2e-3)
-    assert "against the reference 80 MPa 1.500" in proc.stdout
+    assert "against the reference 80 MPa: 1.500;" in proc.stdout
+    assert "against the reference 100 MPa: 1.200 (the reference's test had no peak" in \
+        proc.stdout
     assert (folder / "lab_dif_reference.png").is_file()
     # a face without a reference is said, and its cells stay empty
     proc = cdem("shpb", "ms9x_inertia", "ms9x_wall", "--prefix", "one", "--maps",

@@ -122,8 +122,10 @@ def run(args):
               f"rate {row['plateau_rate']:.4g} 1/s ({row['edot_min']:.4g} to "
               f"{row['edot_max']:.4g}, spread {row['rate_spread']:.3g} %), DIF "
               f"{row['dif']:.3f} (CEB {row['dif_ceb']:.3f})"
-              + (f", against the reference {row['reference']:.5g} MPa "
+              + (f", against the reference {row['reference']:.5g} MPa: "
                  f"{row['dif_reference']:.3f}" if row["reference"] is not None else "")
+              + (" (the reference's test had no peak: its fc_ref is a lower bound)"
+                 if row["reference_peak"] == "no" else "")
               + f"; faces {row['faces']}, "
               f"equilibrium at the peak {row['equilibrium_peak']:.3g} %"
               + (" OUT OF EQUILIBRIUM at the peak (over 5 %)"
