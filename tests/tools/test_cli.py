@@ -227,6 +227,7 @@ MISSING_FILE_RUNS = {
     "compression_study.py": ["--data", "missing.data", "--length", "0.12", "--radius", "0.02",
                              "--potential", str(TOOLS.parent / "potentials" /
                                                 "spalling-42.concrete")],
+    "shpb_reference.py": ["--potential", "missing.concrete", "--data", "missing.data"],
     "shpb_signals.py": ["missing.txt", "--bar-E", "2e11", "--bar-rho", "7800", "--bar-diameter",
                         "0.04", "--gauge-in", "1", "--gauge-out", "1", "--specimen-length",
                         "0.036", "--specimen-diameter", "0.036", "--no-dispersion"],
