@@ -125,7 +125,7 @@ def test_rate_model_and_table_driver(tmp_path, specimen):
                    input_table=table_in, output_table=table_out, stop_fraction=0.9,
                    out="tables")
     log = (tmp_path / "tables.log").read_text()
-    assert "pair_style      concrete gamma 1.5 shear_rupture yes rate ceb sigma_cs 60e6" in log
+    assert "pair_style      concrete gamma 1.5  rate ceb sigma_cs 60e6" in log
     assert run.info["foot"] == 0 and run.tables
     s = run.series
     t = s["v_t"]

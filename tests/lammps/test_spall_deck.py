@@ -178,7 +178,7 @@ def test_shear_rupture_no_names_the_run_and_reaches_the_pair_style(work):
 def test_a_bad_shear_rupture_stops_the_deck_with_a_message(work):
     with pytest.raises(LammpsError) as err:
         spall_run(work, 1, "rate", tend=1e-6, shear_rupture="maybe")
-    assert "shear_rupture must be yes or no, not maybe" in err.value.log
+    assert "shear_rupture must be file, yes or no, not maybe" in err.value.log
 
 
 def test_wall_face_pushes_the_specimen_at_the_table_velocity(work):

@@ -80,14 +80,19 @@ def run_settings(log_text):
     driver = re.search(r"^spalling driver (\w+):", log_text, re.M)
     # the pair style's shear rupture and gamma: its last pair_style line with the variables
     # substituted (LAMMPS echoes each command as read and again as substituted); the style's
-    # default shear_rupture, no, and gamma None when the log has no such line
+    # default shear_rupture, no, and gamma None when the log has no such line; a line without
+    # the keyword takes the parameter file's condition, which the pair style reports
+    # ("pair concrete: shear_rupture yes (from FILE)")
     shear, gamma = "no", None
     for line in re.findall(r"^pair_style\s+concrete\b(.*)$", log_text, re.M):
         if "$" not in line:
             sr = re.search(r"\bshear_rupture\s+(\w+)", line)
-            shear = sr.group(1) if sr else "no"
+            shear = sr.group(1) if sr else None
             g = re.search(r"\bgamma\s+([0-9.eE+-]+)", line)
             gamma = float(g.group(1)) if g else None
+    if shear is None:
+        applied = re.findall(r"^pair concrete: shear_rupture (\w+) \(from", log_text, re.M)
+        shear = applied[-1] if applied else "no"
     return {"test": m.group(1), "model": m.group(2), "T": float(m.group(3)),
             "rate": m.group(4).strip(), "driver": driver.group(1) if driver else "table",
             "shear_rupture": shear, "gamma": gamma}
