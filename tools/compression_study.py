@@ -29,7 +29,7 @@ from concretedem.compression_study import (compression_metrics, criteria,  # noq
                                            model_code_fracture_energy, modulus_between,
                                            tension_metrics)
 from concretedem.concrete_file import read_parameter_file  # noqa: E402
-from concretedem.errors import run_guarded  # noqa: E402
+from concretedem.errors import InputError, run_guarded  # noqa: E402
 from concretedem.uniaxial import (COEFFS, UNIAXIAL_STRESS, Specimen,  # noqa: E402
                                   read_curve, run_uniaxial)
 
@@ -168,6 +168,65 @@ def run_variant(name, args, base):
         else:
             curves[mode] = run_uniaxial(specimen, coeffs, work, mode=mode, **common, **kw)
     return name, curves
+
+
+def run_map(name, args, base):
+    """The compression test of a variant once more, stopped soon after its peak (at 0.9 of
+    it), with the snapshot just past the peak (in.uniaxial's peak_dump): the data of its damage
+    map. Returns the dump's path (kept: run again only when it is missing)."""
+    coeffs, style, law = variant_settings(name, base)
+    specimen = Specimen(Path(args.data), args.length, np.pi * args.radius ** 2, args.radius)
+    work = Path(args.out) / name / "map"
+    dump = work / "peak.dump"
+    if not (dump.is_file() and dump.stat().st_size > 0):
+        run_uniaxial(specimen, coeffs, work, mode="compression", gamma=args.gamma,
+                     strain_rate=args.strain_rate, damping=args.damping,
+                     dt_fraction=args.dt_fraction, loading=UNIAXIAL_STRESS, law=law,
+                     shear_rupture=style.get("shear_rupture", "no"),
+                     rotation=style.get("rotation", "no"), timeout=args.timeout,
+                     max_strain=args.compression_strain, ramp_strain=2e-4, stop_fraction=0.9,
+                     stop_stress=3.0 * args.fc, peak_dump="peak")
+    if not (dump.is_file() and dump.stat().st_size > 0):
+        raise InputError(f"{dump}: no snapshot past the peak (the test ended before the stress "
+                         "fell below 0.98 of its peak)")
+    return dump
+
+
+def map_job(name, args, base):
+    return name, run_map(name, args, base)
+
+
+def damage_map_figure(dumps, path, half_width):
+    """Damage on the axial cut y = mean(y) (the elements whose centre is within half_width of
+    it) of each variant's snapshot just past its compressive peak, one panel each, the same
+    axes and colour scale. dumps: {name: dump path}."""
+    from matplotlib.colors import Normalize
+
+    from concretedem import figures
+    from concretedem.damage import on_cut
+    from concretedem.lammpsio import read_dump
+
+    plt = figures.pyplot()
+    names = list(dumps)
+    fig, axes = plt.subplots(1, len(names), figsize=(2.2 * len(names) + 1.2, 4.4),
+                             squeeze=False)
+    norm = Normalize(0.0, 1.0)
+    collection = None
+    for ax, name in zip(axes[0], names):
+        frame = read_dump(dumps[name])[-1]
+        c = frame["columns"]
+        x = np.column_stack([c["x"], c["y"], c["z"]])
+        mask, radius = on_cut(x, c["radius"], 1, float(np.mean(c["y"])), half_width)
+        collection = figures.draw_elements(ax, 1e3 * x[mask][:, [0, 2]], 1e3 * radius,
+                                           c["c_peak_damage"][mask], norm)
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("z (mm)")
+        ax.set_title(name, fontsize=7)
+    figures.share_limits(axes[0])
+    fig.colorbar(collection, ax=list(axes[0]), label=figures.DAMAGE_LABEL, shrink=0.8)
+    fig.suptitle("damage on the axial cut just past the compressive peak (uniaxial stress)",
+                 fontsize=9)
+    return figures.save(fig, path)
 
 
 def row(name, description, T, tension, compression, length, target_ratio, fc_target):
@@ -310,6 +369,17 @@ def run(args):
     drawn = args.figure_variants.split(",") if args.figure_variants else names
     figure({n: results[n] for n in drawn if n in results}, out / "study_curves.png", args.fc,
            args.peer)
+    maps = [m for m in args.maps.split(",") if m]
+    unknown = [m for m in maps if m not in names]
+    if unknown:
+        raise InputError(f"--maps {','.join(unknown)}: not among the variants of this run")
+    if args.table_only:    # only the snapshots there are
+        maps = [m for m in maps if (out / m / "map" / "peak.dump").is_file()]
+    if maps:
+        dumps = dict(run_parallel([functools.partial(map_job, m, args, base) for m in maps],
+                                  jobs=args.jobs))
+        damage_map_figure({m: dumps[m] for m in maps}, out / "study_damage.png",
+                          0.15 * args.radius)
     print(text)
     return 0
 
@@ -353,6 +423,10 @@ def main(argv=None):
                    "have finished in --out (the others are left out and named)")
     p.add_argument("--figure-variants", default="",
                    help="comma-separated variants drawn in study_curves.png (default: all)")
+    p.add_argument("--maps", default="",
+                   help="comma-separated variants (among --variants) whose damage just past the "
+                   "compressive peak is drawn in study_damage.png (each runs its compression "
+                   "test once more, to 0.9 of the peak, with a snapshot)")
     p.add_argument("--peer", nargs=2, metavar=("COMPRESSION", "TENSION"),
                    help="curve files of tools/peers/yade_cpm_uniaxial.py on the same specimen: "
                    "a row for YADE's CPM, measured by the same criteria")

@@ -15,6 +15,7 @@ import pytest
 
 from concretedem.calibration import StrengthBounds
 from concretedem.concrete_file import read_parameter_file
+from concretedem.lammpsio import read_dump
 from concretedem.links import pairs_within_range
 from concretedem.specimen import read_sphere_data
 from concretedem.uniaxial import (UNIAXIAL_STRESS, Specimen, elastic_moduli, run_uniaxial,
@@ -281,3 +282,32 @@ def test_the_uniaxial_deck_runs_without_warnings(tmp_path):
                              gamma=1.5, strain_rate=5, max_strain=2e-4, **extra)
         text = curve.log.read_text()
         assert "WARNING" not in text, [ln for ln in text.splitlines() if "WARNING" in ln]
+
+
+def test_the_peak_snapshot_is_the_first_sample_below_98_percent_of_the_peak(calibrated):
+    """in.uniaxial's peak_dump: one snapshot, at the first sample of the curve (the fix
+    ave/time file, every nhist steps) past the ramp whose stress is below 0.98 of the largest
+    so far; its damage is compute damage/atom's (broken over initial links, in [0, 1], some
+    elements damaged exactly when the curve has broken links there)."""
+    work, out, _ = calibrated
+    values = read_parameter_file(out)
+    spec = Specimen(work / "block.data", 8 * A, 16 * A * A)
+    window = strength_window("tension", 5e6, 30e9)
+    curve = run_uniaxial(spec, values, work / "peak", mode="tension", strain_rate=5,
+                         loading=UNIAXIAL_STRESS, peak_dump="peak", **window)
+    frames = read_dump(work / "peak" / "peak.dump")
+    assert len(frames) == 1
+    rows = np.loadtxt(work / "peak" / "uniaxial.curve", comments="#", ndmin=2)
+    steps, stress = rows[:, 0], rows[:, 2]
+    ramp_steps = steps[np.argmax(curve.strain_platens > 0.5 * window["ramp_strain"])]
+    running_max = np.maximum.accumulate(stress)
+    below = (steps > ramp_steps) & (stress < 0.98 * running_max)
+    assert below.any()
+    assert frames[0]["timestep"] == int(steps[np.argmax(below)])
+    # every element, with compute damage/atom's damage: zero where the curve has no broken link
+    damage = frames[0]["columns"]["c_peak_damage"]
+    natoms = int(re.search(r"^(\d+) atoms$", (work / "block.data").read_text(), re.M).group(1))
+    assert frames[0]["natoms"] == natoms
+    assert damage.min() >= 0 and damage.max() <= 1
+    broken = rows[np.argmax(below), 4]
+    assert (damage.max() > 0) == (broken > 0)

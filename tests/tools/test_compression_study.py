@@ -111,3 +111,28 @@ def test_modulus_between_two_strains():
     assert modulus_between(eps, stress, e1, e2) == pytest.approx(fc * 1.5 / eps0, rel=2e-3)
     with pytest.raises(ValueError):
         modulus_between(eps, stress, 5 * eps0, 6 * eps0)
+
+
+def write_peak_dump(path, damage_of_z):
+    """A snapshot in in.uniaxial's peak_dump columns: a 5 x 5 x 10 grid of 1 mm elements, the
+    damage a function of z."""
+    rows = []
+    k = 0
+    for i in range(5):
+        for j in range(5):
+            for m in range(10):
+                k += 1
+                x, y, z = 2e-3 * i - 4e-3, 2e-3 * j - 4e-3, 2e-3 * m
+                rows.append(f"{k} 1 1e-3 {x!r} {y!r} {z!r} {damage_of_z(z)!r}")
+    path.write_text("ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n250\n"
+                    "ITEM: BOX BOUNDS ff ff ff\n-5e-3 5e-3\n-5e-3 5e-3\n-1e-3 2e-2\n"
+                    "ITEM: ATOMS id type radius x y z c_peak_damage\n" + "\n".join(rows) + "\n")
+
+
+def test_damage_map_figure_draws_one_cut_per_variant(tmp_path):
+    import compression_study as cs
+    a, b = tmp_path / "a.dump", tmp_path / "b.dump"
+    write_peak_dump(a, lambda z: min(1.0, z / 2e-2))
+    write_peak_dump(b, lambda z: 0.0)
+    out = cs.damage_map_figure({"a": a, "b": b}, tmp_path / "maps.png", 1.5e-3)
+    assert out.is_file() and out.stat().st_size > 10000

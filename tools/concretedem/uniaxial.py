@@ -206,7 +206,7 @@ def run_lammps(deck, variables, workdir, nprocs=1, timeout=3600, progress=None,
 def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strain_rate=1.0,
                  max_strain=1e-4, damping=0.7, nprocs=1, dt_fraction=0.3, timeout=3600,
                  ramp_strain=None, stop_fraction=0.0, loading=HELD_THICK, progress=None,
-                 shear_rupture="no", stop_stress=0.0, rotation="no", law=""):
+                 shear_rupture="no", stop_stress=0.0, rotation="no", law="", peak_dump=None):
     """Runs one test; returns its Curve. coeffs: dict with the ten pair_coeff keywords.
     The platens reach the nominal rate after a ramp over ramp_strain (default 0.1 max_strain);
     with stop_fraction > 0 the test ends, after the ramp, once the stress has fallen below
@@ -215,7 +215,9 @@ def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strai
     (Loading; default the test of the shipped files). progress: a function called every 30 s
     while the test runs with the elapsed time, the strain and the stress reached (None before
     the first output). shear_rupture, rotation: the pair style's options (yes | no). law:
-    further pair_coeff keywords of the link law, e.g. "softening exponential reclose yes"."""
+    further pair_coeff keywords of the link law, e.g. "softening exponential reclose yes".
+    peak_dump: a name (letters, digits, _): workdir/NAME.dump gets the snapshot just past
+    the peak (in.uniaxial's peak_dump)."""
     missing = [k for k in COEFFS if k not in coeffs]
     if missing:
         raise ValueError(f"run_uniaxial: missing coefficients {missing}")
@@ -230,6 +232,8 @@ def run_uniaxial(specimen, coeffs, workdir, mode="compression", gamma=1.5, strai
                  "stop_stress": stop_stress, "rotation": rotation}
     if law:
         variables["law"] = law
+    if peak_dump:
+        variables["peak_dump"] = peak_dump
     variables.update({k: repr(float(coeffs[k])) for k in COEFFS})
     variables.update(loading.variables())
     report = None
