@@ -28,7 +28,7 @@ from concretedem.calibration import run_parallel  # noqa: E402
 from concretedem.compression_study import (compression_metrics, criteria,  # noqa: E402
                                            model_code_fracture_energy, modulus_between,
                                            tension_metrics)
-from concretedem.concrete_file import read_parameter_file  # noqa: E402
+from concretedem.concrete_file import law_options, read_parameter_file  # noqa: E402
 from concretedem.errors import InputError, run_guarded  # noqa: E402
 from concretedem.uniaxial import (COEFFS, UNIAXIAL_STRESS, Specimen,  # noqa: E402
                                   read_curve, run_uniaxial)
@@ -39,6 +39,8 @@ ELASTIC_WINDOW = (2.5e-4, 5e-4)
 
 # name -> (description, pair style options, pair_coeff law keywords, coefficient overrides)
 VARIANTS = {
+    "file": ("the parameter file as it is (its options of the link law and its conditions)",
+             {}, "", {}),
     "shipped": ("the shipped file: shear rupture, rotations inhibited",
                 dict(shear_rupture="yes"), "", {}),
     "paper": ("the paper's law (no shear rupture), rotations inhibited", {}, "", {}),
@@ -132,8 +134,13 @@ VARIANTS = {
 
 
 def variant_settings(name, base):
-    """(coefficients, pair style options, law keywords) of a variant on the base values."""
+    """(coefficients, pair style options, law keywords) of a variant on the base values; the
+    variant "file" is the parameter file as it is: its options of the link law and its
+    conditions (rotation, shear_rupture)."""
     _, style, law, overrides = VARIANTS[name]
+    if name == "file":
+        style = {k: base[k] for k in ("rotation", "shear_rupture") if k in base}
+        law = law_options(base)
     coeffs = {k: base[k] for k in COEFFS}
     extra = []
     for key, value in overrides.items():

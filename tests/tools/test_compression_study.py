@@ -136,3 +136,17 @@ def test_damage_map_figure_draws_one_cut_per_variant(tmp_path):
     write_peak_dump(b, lambda z: 0.0)
     out = cs.damage_map_figure({"a": a, "b": b}, tmp_path / "maps.png", 1.5e-3)
     assert out.is_file() and out.stat().st_size > 10000
+
+
+def test_the_file_variant_takes_the_files_options_and_conditions():
+    import compression_study as cs
+    base = {"E": 3e10, "nu": 0.2, "alpha": 3.0, "beta": 2.0, "chi": 1.0, "T": 2.5e6, "c": 7e6,
+            "phi_i": 30.0, "phi_c": 20.0, "zeta": 30.0, "softening": "bilinear",
+            "knee_zeta": 2.0, "cohesion_damage": "yes", "rotation": "yes", "gamma": 1.5}
+    coeffs, style, law = cs.variant_settings("file", base)
+    assert coeffs["T"] == 2.5e6 and coeffs["zeta"] == 30.0
+    assert style == {"rotation": "yes"}
+    assert law == "softening bilinear cohesion_damage yes knee_zeta 2.0"
+    # a named variant keeps its own settings whatever the file says
+    _, style, law = cs.variant_settings("paper", base)
+    assert style == {} and law == ""
