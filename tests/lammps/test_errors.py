@@ -1,5 +1,7 @@
 """Bad input stops LAMMPS with an error that names the bad keyword or value."""
 
+import re
+
 import pytest
 
 from lmprun import LammpsError, run_deck
@@ -18,6 +20,7 @@ set atom * diameter 2e-3
 set atom * density 2500
 pair_style {style}
 pair_coeff * * {coeff}
+fix integrate all nve/sphere
 run 0
 """
 GOOD_COEFF = "E 30e9 nu 0.2 alpha 3 beta 2 chi 1 T 2.8e6 c 10e6 phi_i 30 phi_c 20 zeta 2"
@@ -48,7 +51,7 @@ def test_good_deck_runs(tmp_path):
     (deck(style="hybrid/overlay concrete gamma 1.5 soft 1e-3",
           coeff="concrete " + GOOD_COEFF + "\npair_coeff * * soft 0.0"),
      "cannot be a sub-style of pair_style hybrid/overlay"),
-    (deck(style="concrete gamma 1.5 rotation yes").replace("run 0", "fix i all nve\nrun 0"),
+    (deck(style="concrete gamma 1.5 rotation yes").replace("fix integrate all nve/sphere", "fix i all nve"),
      "'rotation yes' but no fix integrates the spins"),
     (deck(coeff=GOOD_COEFF.replace(" c 10e6", "")), "missing coefficient(s): c"),
     (deck(coeff="/nonexistent/file.concrete"), "cannot open parameter file '/nonexistent"),
@@ -87,8 +90,11 @@ def test_every_shipped_parameter_file_is_accepted_by_lammps(tmp_path, potfile):
     assert "created 1 links" in run_deck(deck(style=style, coeff=str(potfile)), tmp_path)
 
 
-def test_a_shipped_file_at_another_gamma_stops_the_run(tmp_path):
-    potfile = ROOT / "potentials" / "spalling-42-gamma1.1.concrete"
+def test_a_file_calibrated_at_another_gamma_stops_the_run(tmp_path):
+    # a shipped file with its gamma condition changed to 1.1
+    text = (ROOT / "potentials" / "spalling-42.concrete").read_text()
+    potfile = tmp_path / "gamma1.1.concrete"
+    potfile.write_text(re.sub(r"^gamma\s+1\.5$", "gamma 1.1", text, flags=re.M))
     with pytest.raises(LammpsError) as err:
         run_deck(deck(coeff=str(potfile)), tmp_path)
     assert "was calibrated with gamma 1.1, but the pair style has gamma 1.5" in err.value.log

@@ -64,10 +64,13 @@ def test_parameter_files_read_like_lammps_reads_them(tmp_path):
         values = read_parameter_file(path)
         if path.name == "illustrative.concrete":
             assert set(values) == coefficients
-        else:    # the calibrated files state the conditions of their calibration
-            assert set(values) == coefficients | conditions, path.name
+        else:    # the calibrated files state the conditions of their calibration, and the
+            # options of the link law they were calibrated with
+            law = {"softening", "knee_force", "knee_zeta", "cohesion_damage", "reclose"}
+            assert set(values) == coefficients | conditions | law, path.name
             assert values["gamma"] == read_header(path)["gamma"]
             assert values["shear_rupture"] == read_header(path)["shear_rupture"]
+            assert values["rotation"] == "yes" and values["softening"] == "bilinear"
     values = read_parameter_file(root / "potentials" / "illustrative.concrete")
     assert values["E"] == 30e9 and values["phi_c"] == 20.0
     bad = tmp_path / "bad.concrete"
@@ -118,24 +121,16 @@ def test_header_of_the_shipped_files():
     root = Path(__file__).resolve().parents[2] / "potentials"
     h = read_header(root / "spalling-42.concrete")
     assert h["target"] == {"E": 35e9, "nu": 0.2, "ft": 4e6, "fc": 42e6, "rho": 2350}
-    assert h["gamma"] == 1.5 and h["strain_rate"] == 0.125 and h["shear_rupture"] == "yes"
+    assert h["gamma"] == 1.5 and h["strain_rate"] == 0.25 and h["shear_rupture"] == "no"
     assert h["dt_fraction"] == 0.6 and h["loading"] == (1.0, "free", "inner")
     assert h["fit"].startswith("alpha 3.9345, beta 4.2405, chi 6.532")
     c = read_header(root / "compression-60.concrete")
-    assert c["strain_rate"] == 0.5 and c["shear_rupture"] == "yes"
+    assert c["strain_rate"] == 0.5 and c["shear_rupture"] == "no"
+    assert c["measured"] == {"E": 3e10, "ft": 4.988e6, "fc": 6.031e7}
+    assert c["wave_fronts"] == (3735.0, 3613.0, 3496.0)
     # the 'measured:' line: what the file gives on its assembly; the step wave's fronts
-    assert h["measured"] == {"E": 3.5e10, "ft": 4.004e6, "fc": 4.129e7}
-    assert h["wave_fronts"] == (4075.0, 3966.0, 3850.0)
-    # the comparison at gamma 1.1 (7.6 links per element)
-    g = read_header(root / "spalling-42-gamma1.1.concrete")
-    assert g["target"] == h["target"] and g["gamma"] == 1.1 and g["strain_rate"] == 0.25
-    assert g["shear_rupture"] == "yes" and g["loading"] == (1.0, "free", "inner")
-    assert g["measured"] == {"E": 3.495e10, "ft": 4.007e6, "fc": 4.161e7}
-    assert g["fit"].startswith("alpha 3.8303, beta 1.7184, chi 3.0731")
-    k = read_header(root / "compression-60-gamma1.1.concrete")
-    assert k["target"] == {"E": 30e9, "nu": 0.2, "ft": 5e6, "fc": 60e6, "rho": 2500}
-    assert k["gamma"] == 1.1 and k["strain_rate"] == 0.5 and k["shear_rupture"] == "yes"
-    assert k["measured"] == {"E": 2.989e10, "ft": 4.99e6, "fc": 5.892e7}
+    assert h["measured"] == {"E": 3.499e10, "ft": 3.967e6, "fc": 4.311e7}
+    assert h["wave_fronts"] == (4091.0, 3981.0, 3869.0)
     assert read_header(root / "illustrative.concrete") == {
         "target": {}, "measured": {}, "gamma": None, "shear_rupture": "no", "strain_rate": None,
         "dt_fraction": None, "fit": None, "loading": None, "wave_fronts": None}
