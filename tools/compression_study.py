@@ -215,7 +215,7 @@ def damage_map_figure(dumps, path, half_width):
 
     plt = figures.pyplot()
     names = list(dumps)
-    fig, axes = plt.subplots(1, len(names), figsize=(2.2 * len(names) + 1.2, 4.4),
+    fig, axes = plt.subplots(1, len(names), figsize=(max(4.8, 2.2 * len(names) + 1.2), 4.8),
                              squeeze=False)
     norm = Normalize(0.0, 1.0)
     collection = None
@@ -231,8 +231,8 @@ def damage_map_figure(dumps, path, half_width):
         ax.set_title(name, fontsize=7)
     figures.share_limits(axes[0])
     fig.colorbar(collection, ax=list(axes[0]), label=figures.DAMAGE_LABEL, shrink=0.8)
-    fig.suptitle("damage on the axial cut just past the compressive peak (uniaxial stress)",
-                 fontsize=9)
+    fig.suptitle("damage on the axial cut just past the compressive peak\n(uniaxial stress, "
+                 "stopped at 0.9 of the peak)", fontsize=9)
     return figures.save(fig, path)
 
 
