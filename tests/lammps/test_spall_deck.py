@@ -90,7 +90,8 @@ def test_strong_model_scales_T_and_cdem_spall_reads_the_run(work):
 
 def test_rate_law_with_the_instantaneous_strain_rate(work):
     log = spall_run(work, 1, "rate", tend=1e-6, tau=0)
-    assert "model rate: local T = 2.45173e+06 Pa rate hentz tau 0 cohesion no" in log
+    T_s = deck_default("T_s")
+    assert f"model rate: local T = {T_s:g} Pa rate hentz tau 0 cohesion no" in log
     assert (work / "BE16-rate-tau0.chunk").is_file()     # the default name says tau
 
 
