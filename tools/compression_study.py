@@ -210,7 +210,6 @@ def damage_map_figure(dumps, path, half_width):
     from matplotlib.colors import Normalize
 
     from concretedem import figures
-    from concretedem.damage import on_cut
     from concretedem.lammpsio import read_dump
 
     plt = figures.pyplot()
@@ -223,11 +222,8 @@ def damage_map_figure(dumps, path, half_width):
         frame = read_dump(dumps[name])[-1]
         c = frame["columns"]
         x = np.column_stack([c["x"], c["y"], c["z"]])
-        mask, radius = on_cut(x, c["radius"], 1, float(np.mean(c["y"])), half_width)
-        collection = figures.draw_elements(ax, 1e3 * x[mask][:, [0, 2]], 1e3 * radius,
-                                           c["c_peak_damage"][mask], norm)
-        ax.set_xlabel("x (mm)")
-        ax.set_ylabel("z (mm)")
+        collection = figures.draw_axial_cut(ax, x, c["radius"], c["c_peak_damage"], norm,
+                                            half_width)
         ax.set_title(name, fontsize=7)
     figures.share_limits(axes[0])
     fig.colorbar(collection, ax=list(axes[0]), label=figures.DAMAGE_LABEL, shrink=0.8)

@@ -48,6 +48,21 @@ def draw_elements(ax, xy, radius, values, norm, cmap="viridis"):
     return collection
 
 
+def draw_axial_cut(ax, x, radius, values, norm, half_width=None, cmap="viridis"):
+    """The elements on the axial cut y = mean(y) (concretedem.damage.on_cut: those the plane
+    cuts, or with half_width those whose centre is within it) drawn by draw_elements in mm, x
+    across and z up, coloured by values; x is (n, 3) in m. Returns the collection."""
+    import numpy as np
+    from .damage import on_cut
+    x = np.asarray(x, dtype=float)
+    mask, r = on_cut(x, radius, 1, float(np.mean(x[:, 1])), half_width)
+    collection = draw_elements(ax, 1e3 * x[mask][:, [0, 2]], 1e3 * r,
+                               np.asarray(values)[mask], norm, cmap)
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("z (mm)")
+    return collection
+
+
 def share_limits(axes):
     """The same x and y limits on every panel of axes: the union of their limits (so that
     panels of one specimen line up and compare at a glance)."""

@@ -41,7 +41,6 @@ from .. import figures, shpb, shpb_lab
 from ..cli import add_command
 from ..faces import FaceCondition
 from ..shpb_reference import dif_table_rows, parse_references, write_dif_table
-from ..damage import on_cut
 from ..errors import InputError
 
 
@@ -431,11 +430,8 @@ def damage_figure(runs, path, half_width=None):
             title, frame = row[j]
             c = frame["columns"]
             x = np.column_stack([c["x"], c["y"], c["z"]])
-            mask, radius = on_cut(x, c["radius"], 1, float(np.mean(c["y"])), half_width)
-            collection = figures.draw_elements(ax, 1e3 * x[mask][:, [0, 2]], 1e3 * radius,
-                                               c["c_damage"][mask], norm)
-            ax.set_xlabel("x (mm)")
-            ax.set_ylabel("z (mm)")
+            collection = figures.draw_axial_cut(ax, x, c["radius"], c["c_damage"], norm,
+                                                half_width)
             ax.set_title(title, fontsize=8)
     # one specimen: the same axes in every panel, so that the cuts compare at a glance
     figures.share_limits([a for row in axes for a in row if a.axison])

@@ -26,7 +26,6 @@ import numpy as np
 from .. import figures
 from .. import spall, spall_reference
 from ..cli import add_command
-from ..damage import on_cut
 from ..errors import InputError
 from ..lammpsio import read_ave_chunk, read_dump, read_thermo, sorted_by_id
 from ..spall_reference import CONCRETE, SPECIMEN
@@ -159,11 +158,7 @@ def run(args):
 
 def _cut_panel(ax, fig, x, radius, values, cmap, norm, label, title):
     """The elements of the axial cut y = mean (positions x) coloured by values."""
-    mask, r = on_cut(x, radius, 1, float(np.mean(x[:, 1])))
-    collection = figures.draw_elements(ax, 1e3 * x[mask][:, [0, 2]], 1e3 * r, values[mask],
-                                       norm, cmap)
-    ax.set_xlabel("x (mm)")
-    ax.set_ylabel("z (mm)")
+    collection = figures.draw_axial_cut(ax, x, radius, values, norm, cmap=cmap)
     ax.set_title(title, fontsize=9)
     fig.colorbar(collection, ax=ax, label=label, shrink=0.9)
 
