@@ -1,8 +1,8 @@
 """The options of the link law beyond the paper (SPEC Section 3, "compression like concrete"),
 on two elements, against closed forms written here from the spec's text: exponential
 softening, re-closing of broken links at D0, the cohesion c (1 - D) of a softening link, the
-logarithmic friction cap; the conditions a parameter file states (gamma, shear_rupture,
-links_per_element); local damping of the spins; the time-step checks."""
+logarithmic friction cap, slip-softening shear rupture; the conditions a parameter file states
+(gamma, shear_rupture, links_per_element); local damping of the spins; the time-step checks."""
 
 import math
 import re
@@ -138,6 +138,47 @@ def test_friction_saturates_in_compression(tmp_path, sigma_sat):
     else:
         cap = c * S + t * Fn
     assert across == pytest.approx(cap, rel=1e-6)
+
+
+def test_slip_softening_lowers_the_cohesion_linearly_and_breaks_the_link(tmp_path):
+    """Element 2 slides across the link at 1e-9 m per step (shear_rupture yes, slip_zeta 5).
+    The shear force rises as Ks u to the cap c S - N tan(phi_i), then follows
+    c S (1 - s / s_f) - N tan(phi_i) with s the plastic slip (the slide minus what the spring
+    holds) and s_f = slip_zeta c S / Ks; the link breaks when s reaches s_f, and not before."""
+    slip = 5.0
+    ks = link_stiffness(R, R, 2 * R)[1]
+    u_s = C * S / ks
+    s_f = slip * u_s
+    n = int(1.3 * (s_f + u_s) / (V * DT))
+    (block,) = run_moves(tmp_path, [(0, V, n)], style="shear_rupture yes",
+                         law=f"slip_zeta {slip}")
+    d = np.stack([block["v_dx"], block["v_dy"]], axis=1)
+    nvec = d / np.linalg.norm(d, axis=1)[:, None]
+    f = np.stack([block["v_fx1"], block["v_fy1"]], axis=1)
+    N = np.einsum("ij,ij->i", f, nvec)                    # tension positive, on atom 1
+    across = np.linalg.norm(f - N[:, None] * nvec, axis=1)
+    broken = block["c_links[3]"]
+    y = block["v_dy"]
+    whole = broken == 0
+    assert broken[-1] == 1 and whole[0]
+    # the plastic slip: the slide minus the elastic displacement across
+    s = y - across / ks
+    cap = C * S * (1 - s / s_f) - N * math.tan(math.radians(PHI_I))
+    plastic = whole & (y > 1.2 * u_s) & (s < 0.95 * s_f)
+    assert plastic.sum() > 1000
+    np.testing.assert_allclose(across[plastic], cap[plastic], rtol=2e-3, atol=2e-3 * C * S)
+    # the rupture: where the slip reaches s_f (within a few steps' slide)
+    k = np.argmax(broken == 1)
+    assert s[k - 1] == pytest.approx(s_f, abs=5e-3 * s_f)
+
+
+def test_slip_zeta_zero_is_the_brittle_rupture(tmp_path):
+    """slip_zeta 0 (the default) breaks the link when its shear force first reaches c S."""
+    u_s = C * S / link_stiffness(R, R, 2 * R)[1]
+    (block,) = run_moves(tmp_path, [(0, V, int(2 * u_s / (V * DT)))], style="shear_rupture yes",
+                         law="slip_zeta 0")
+    k = np.argmax(block["c_links[3]"] == 1)
+    assert block["v_dy"][k] == pytest.approx(u_s, rel=2e-3)
 
 
 def unit_normal(block):

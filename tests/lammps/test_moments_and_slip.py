@@ -1,8 +1,8 @@
-"""Rolling and twisting resistance and slip-softening shear rupture (options of the link law
-beyond the paper, SPEC Section 3 "compression like concrete"), on two elements, against closed
-forms written here from the doc's text: K = beta Ks R^2 with R = Ra Rb / (Ra + Rb), a moment
-capped at eta R F_cap, and a cohesion that falls linearly with the plastic slip over
-slip_zeta c S / Ks; their errors; their state across a restart and on two ranks."""
+"""Rolling and twisting resistance (options of the link law beyond the paper, SPEC Section 3
+"compression like concrete"), on two elements, against closed forms written here from the
+doc's text: K = beta Ks R^2 with R = Ra Rb / (Ra + Rb), a moment capped at eta R F_cap; their
+state across a restart and on two ranks; the errors of these options and of slip softening
+(whose closed forms are in test_law_options.py)."""
 
 import math
 
@@ -13,13 +13,13 @@ from concretedem.lammpsio import read_thermo
 from closed_form import TWO_ELEMENTS, link_stiffness
 from lmprun import LammpsError, run_deck
 
-T, C, PHI_I = 2.8e6, 10e6, 30.0
+C = 10e6                                # the cohesion of the decks (Pa)
 R = 1e-3
 S = math.pi * R ** 2
 RM = R * R / (2 * R)                    # the moments' radius Ra Rb / (Ra + Rb)
 MASS = 2500 * 4.0 / 3.0 * math.pi * R ** 3
 INERTIA = 0.4 * MASS * R ** 2
-KN, KS = link_stiffness(R, R, 2 * R)
+KS = link_stiffness(R, R, 2 * R)[1]
 W0 = 50.0                               # rad/s
 
 SPIN_DECK = TWO_ELEMENTS + """pair_style concrete gamma 1.5 rotation yes
@@ -125,66 +125,6 @@ def test_moments_survive_a_restart_and_two_ranks(tmp_path, nprocs):
     # the restart repeats the row of step 250
     keep = np.concatenate([[True], np.diff(step) > 0])
     np.testing.assert_allclose(through[keep], straight, rtol=1e-12, atol=1e-12 * W0)
-
-
-SHEAR_DECK = TWO_ELEMENTS + """pair_style concrete gamma 1.5 shear_rupture yes
-pair_coeff * * E 30e9 nu 0.2 alpha 3 beta 2 chi 1 T 2.8e6 c 10e6 phi_i 30 phi_c 20 zeta 2 &
-  slip_zeta ${slip}
-neighbor 0.5e-3 bin
-timestep 1e-7
-group two id 2
-compute links all pair concrete
-variable fx1 equal fx[1]
-variable fy1 equal fy[1]
-variable dx equal x[2]-x[1]
-variable dy equal y[2]-y[1]
-thermo_style custom step v_dx v_dy v_fx1 v_fy1 c_links[3]
-thermo_modify format float %.16g
-thermo 1
-fix mv two move linear 0 0.01 0
-run ${n}
-"""
-
-
-def test_slip_softening_lowers_the_cohesion_linearly_and_breaks_the_link(tmp_path):
-    """Element 2 slides across the link at 1e-9 m per step. The shear force rises as Ks u to
-    the cap c S - N tan(phi_i), then follows c S (1 - s / s_f) - N tan(phi_i) with s the
-    plastic slip (the slide minus what the spring holds) and s_f = slip_zeta c S / Ks; the
-    link breaks when s reaches s_f, and not before."""
-    slip = 5.0
-    u_s = C * S / KS
-    s_f = slip * u_s
-    n = int(1.3 * (s_f + u_s) / 1e-9)
-    run_deck(SHEAR_DECK, tmp_path, variables={"d0": 2 * R, "slip": slip, "n": n})
-    (block,) = read_thermo(tmp_path / "log.lammps")
-    d = np.stack([block["v_dx"], block["v_dy"]], axis=1)
-    dist = np.linalg.norm(d, axis=1)
-    nvec = d / dist[:, None]
-    f = np.stack([block["v_fx1"], block["v_fy1"]], axis=1)
-    N = np.einsum("ij,ij->i", f, nvec)                    # tension positive, on atom 1
-    across = np.linalg.norm(f - N[:, None] * nvec, axis=1)
-    broken = block["c_links[3]"]
-    y = block["v_dy"]
-    whole = broken == 0
-    assert broken[-1] == 1 and whole[0]
-    # the plastic slip: the slide minus the elastic displacement across
-    s = y - across / KS
-    cap = C * S * (1 - s / s_f) - N * math.tan(math.radians(PHI_I))
-    plastic = whole & (y > 1.2 * u_s) & (s < 0.95 * s_f)
-    assert plastic.sum() > 1000
-    np.testing.assert_allclose(across[plastic], cap[plastic], rtol=2e-3, atol=2e-3 * C * S)
-    # the rupture: where the slip reaches s_f (within a few steps' slide)
-    k = np.argmax(broken == 1)
-    assert s[k - 1] == pytest.approx(s_f, abs=5e-3 * s_f)
-
-
-def test_slip_zeta_zero_is_the_brittle_rupture(tmp_path):
-    """slip_zeta 0 (the default) breaks the link when its shear force first reaches c S."""
-    u_s = C * S / KS
-    run_deck(SHEAR_DECK, tmp_path, variables={"d0": 2 * R, "slip": 0, "n": int(2 * u_s / 1e-9)})
-    (block,) = read_thermo(tmp_path / "log.lammps")
-    k = np.argmax(block["c_links[3]"] == 1)
-    assert block["v_dy"][k] == pytest.approx(u_s, rel=2e-3)
 
 
 @pytest.mark.parametrize("style, law, message", [
