@@ -179,6 +179,14 @@ void FixConcreteLinks::move_slot(int i, int from, int to)
   }
 }
 
+/* ---------------------------------------------------------------------- */
+
+void FixConcreteLinks::zero_extras(int i, int first, int count)
+{
+  if (slot_extra)
+    std::fill_n(extras_of(i) + (bigint) first * slot_extra, (bigint) count * slot_extra, 0.0);
+}
+
 /* ----------------------------------------------------------------------
    room for n slots: grow in place at the end of the pool, or move the block to the end
 ------------------------------------------------------------------------- */
@@ -238,7 +246,7 @@ void FixConcreteLinks::grow_arrays(int newnmax)
 void FixConcreteLinks::add_link(int i, tagint partner, double d0)
 {
   Link *block = reserve(i, npartner[i] + 1);
-  if (slot_extra) std::fill_n(extras_of(i) + (bigint) npartner[i] * slot_extra, slot_extra, 0.0);
+  zero_extras(i, npartner[i], 1);
   Link &l = block[npartner[i]++];
   l = Link();
   l.partner = partner;
@@ -272,7 +280,7 @@ int FixConcreteLinks::insert_contact(int i, tagint partner)
     move_slot(i, k - 1, k);
     k--;
   }
-  if (slot_extra) std::fill_n(extras_of(i) + (bigint) k * slot_extra, slot_extra, 0.0);
+  zero_extras(i, k, 1);
   block[k] = Link();
   block[k].partner = partner;
   block[k].state = CONTACT;
@@ -294,7 +302,7 @@ void FixConcreteLinks::sort_links(int i)
   });
   npartner[i] = end - block;
   // links are sorted once, as they are created: their extra state is zero
-  if (slot_extra) std::fill_n(extras_of(i), (bigint) npartner[i] * slot_extra, 0.0);
+  zero_extras(i, 0, npartner[i]);
 }
 
 /* ---------------------------------------------------------------------- */

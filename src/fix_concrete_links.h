@@ -146,6 +146,7 @@ class FixConcreteLinks : public Fix {
   int maxpartner;               // largest npartner seen, for the exchange buffer size
 
   Link *reserve(int i, int n);    // room for n slots in atom i's block, keeping its slots
+  void zero_extras(int i, int first, int count);    // the extra state of count slots of atom i
   void note_count(int n);
 };
 

@@ -75,9 +75,8 @@ PairConcrete::PairConcrete(LAMMPS *lmp) :
     Pair(lmp), gamma(1.0), links_setup(1), rate_kind(RATE_NONE), rate_tau(-1.0), rate_cohesion(0),
     tau(0.0), shear_rupture(0), shear_rupture_given(0), rotation_given(0), timestep_stop(1),
     coeff_source("pair_coeff"), coeffs(nullptr), kn_scale(nullptr), ratio(nullptr),
-    tan_phi_i(nullptr), tan_phi_c(nullptr), slot_extra(0), rotation(0), maxrad(0.0),
-    dt_critical(0.0), links(nullptr), candidates_built(-1), reverse_mode(REVERSE_FORCES),
-    stiffness(nullptr)
+    tan_phi_i(nullptr), tan_phi_c(nullptr), rotation(0), maxrad(0.0), dt_critical(0.0),
+    links(nullptr), candidates_built(-1), reverse_mode(REVERSE_FORCES), stiffness(nullptr)
 {
   single_enable = 0;
   restartinfo = 1;
@@ -579,7 +578,7 @@ void PairConcrete::init_style()
 
   // the options that keep state per slot beyond the Link: slip softening needs shear rupture,
   // moments need rotations
-  slot_extra = 0;
+  int slot_extra = 0;
   for (int i = 1; i <= atom->ntypes; i++) {
     for (int j = i; j <= atom->ntypes; j++) {
       if (!setflag[i][j]) continue;
@@ -976,7 +975,8 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       f[j][1] += fb.y;
       f[j][2] += fb.z;
       if (ROTATION) {
-        Vec3 ti = -la * cross(n, Fs), tj = -lb * cross(n, Fs);
+        const Vec3 t = cross(n, Fs);
+        Vec3 ti = -la * t, tj = -lb * t;
         const MomentLaw &moment = moment_law[law];
         if (xs && moment.active()) {
           // rolling and twisting resistance: a couple on b (and its opposite on a) against

@@ -99,8 +99,7 @@ class PairConcrete : public Pair {
   std::vector<char> reclose;
   std::vector<ConcreteDEM::SlipSoftening> slip_law;
   std::vector<ConcreteDEM::MomentLaw> moment_law;
-  int slot_extra;    // doubles of state per slot beyond the Link (moments, slip): 0 when off
-  int ntypes1;       // ntypes + 1
+  int ntypes1;    // ntypes + 1
 
   int rotation;          // 1: spin terms in the contact-point velocity, torques
   double maxrad;         // largest radius of all atoms at init
