@@ -464,7 +464,8 @@ def results_row(run, fc, reference=None):
     return row
 
 
-def _cell(value, fmt):
+def table_cell(value, fmt):
+    """A table's cell: value in fmt, empty for None or a non-finite number."""
     if value is None or (isinstance(value, float) and not np.isfinite(value)):
         return ""
     return fmt.format(int(value) if fmt == "{:d}" else value)
@@ -474,7 +475,7 @@ def write_table_csv(path, rows):
     with open(path, "w") as fh:
         fh.write(",".join(header for _, header, _ in TABLE) + "\n")
         for row in rows:
-            fh.write(",".join(_cell(row[key], fmt) for key, _, fmt in TABLE) + "\n")
+            fh.write(",".join(table_cell(row[key], fmt) for key, _, fmt in TABLE) + "\n")
 
 
 def write_table_markdown(path, rows, comments=()):
@@ -484,7 +485,7 @@ def write_table_markdown(path, rows, comments=()):
         fh.write("| " + " | ".join(header for _, header, _ in TABLE) + " |\n")
         fh.write("|" + " --- |" * len(TABLE) + "\n")
         for row in rows:
-            fh.write("| " + " | ".join(_cell(row[key], fmt) for key, _, fmt in TABLE) + " |\n")
+            fh.write("| " + " | ".join(table_cell(row[key], fmt) for key, _, fmt in TABLE) + " |\n")
 
 
 def read_table_csv(path):

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from .errors import InputError
 from .faces import FaceCondition
+from .shpb_lab import table_cell
 
 FC_REF_HEADER = "fc_ref (MPa)"
 PAST_PEAK_HEADER = "past the peak (stress below 80 % of it)"
@@ -44,27 +45,26 @@ def halving_change(strength, strength_half):
     return (strength_half - strength) / strength
 
 
-def _cell(value, fmt):
-    if value is None or (isinstance(value, float) and not math.isfinite(value)):
-        return ""
-    return fmt.format(int(value) if fmt == "{:d}" else value)
+def _write_table(csv_path, md_path, table, rows, comments):
+    """rows (dicts; a missing key is an empty cell) in the columns of table ((key, header,
+    format) triples) as CSV, and as Markdown after the comments."""
+    with open(csv_path, "w") as fh:
+        fh.write(",".join(h for _, h, _ in table) + "\n")
+        for row in rows:
+            fh.write(",".join(table_cell(row.get(k), f) for k, _, f in table) + "\n")
+    with open(md_path, "w") as fh:
+        for c in comments:
+            fh.write(f"{c}\n\n")
+        fh.write("| " + " | ".join(h for _, h, _ in table) + " |\n")
+        fh.write("|" + " --- |" * len(table) + "\n")
+        for row in rows:
+            fh.write("| " + " | ".join(table_cell(row.get(k), f) for k, _, f in table) + " |\n")
 
 
 def write_references(csv_path, md_path, rows, comments=()):
     """The references' table, one row per face condition (keys of REFERENCE_TABLE; fc_ref
     and fc_half in MPa, change_half in %), as CSV and as Markdown after the comments."""
-    with open(csv_path, "w") as fh:
-        fh.write(",".join(h for _, h, _ in REFERENCE_TABLE) + "\n")
-        for row in rows:
-            fh.write(",".join(_cell(row.get(k), f) for k, _, f in REFERENCE_TABLE) + "\n")
-    with open(md_path, "w") as fh:
-        for c in comments:
-            fh.write(f"{c}\n\n")
-        fh.write("| " + " | ".join(h for _, h, _ in REFERENCE_TABLE) + " |\n")
-        fh.write("|" + " --- |" * len(REFERENCE_TABLE) + "\n")
-        for row in rows:
-            fh.write("| " + " | ".join(_cell(row.get(k), f) for k, _, f in REFERENCE_TABLE)
-                     + " |\n")
+    _write_table(csv_path, md_path, REFERENCE_TABLE, rows, comments)
 
 
 def read_references(path, peaks=None):
@@ -198,15 +198,5 @@ def dif_table_rows(rows):
 def write_dif_table(csv_path, md_path, rows, comments=()):
     """The table of peak / fc_ref against the strain rate (DIF_TABLE) of dif_table_rows."""
     chosen = dif_table_rows(rows)
-    with open(csv_path, "w") as fh:
-        fh.write(",".join(h for _, h, _ in DIF_TABLE) + "\n")
-        for row in chosen:
-            fh.write(",".join(_cell(row.get(k), f) for k, _, f in DIF_TABLE) + "\n")
-    with open(md_path, "w") as fh:
-        for c in comments:
-            fh.write(f"{c}\n\n")
-        fh.write("| " + " | ".join(h for _, h, _ in DIF_TABLE) + " |\n")
-        fh.write("|" + " --- |" * len(DIF_TABLE) + "\n")
-        for row in chosen:
-            fh.write("| " + " | ".join(_cell(row.get(k), f) for k, _, f in DIF_TABLE) + " |\n")
+    _write_table(csv_path, md_path, DIF_TABLE, chosen, comments)
     return chosen
