@@ -69,3 +69,17 @@ create_atoms 1 single ${d0} 0 0
 set atom * diameter 2.0e-3
 set atom * density 2500
 """
+
+
+def write_chain(path, n, radius=1.0e-3, density=2500.0):
+    """A data file of n touching elements of the given radius and density on the z axis, the
+    first at z = 0 (atom_style sphere); returns path."""
+    from pathlib import Path
+    d = 2 * radius
+    lines = [f"chain of {n} elements along z\n", f"{n} atoms\n", "1 atom types\n",
+             "-0.01 0.01 xlo xhi\n", "-0.01 0.01 ylo yhi\n",
+             f"-0.01 {(n - 1) * d + 0.01!r} zlo zhi\n", "\nAtoms # sphere\n\n"]
+    lines += [f"{k + 1} 1 {d!r} {density!r} 0 0 {k * d!r}\n" for k in range(n)]
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_text("".join(lines))
+    return path

@@ -24,6 +24,7 @@ import pytest
 
 from concretedem import dispersion, shpb
 from concretedem.lammpsio import read_thermo
+import closed_form
 from closed_form import link_stiffness
 from lmprun import LammpsError, run_deck
 
@@ -250,13 +251,8 @@ def chain_constants():
 
 
 def write_chain(path, n=N_CHAIN):
-    lines = [f"chain of {n} elements along z\n", f"{n} atoms\n", "1 atom types\n",
-             "-0.01 0.01 xlo xhi\n", "-0.01 0.01 ylo yhi\n",
-             f"-0.01 {(n - 1) * D0 + 0.01!r} zlo zhi\n", "\nAtoms # sphere\n\n"]
-    lines += [f"{k + 1} 1 {2 * R!r} {RHO_E!r} 0 0 {k * D0!r}\n" for k in range(n)]
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    Path(path).write_text("".join(lines))
-    return path
+    """The chain of closed_form.write_chain with this file's elements."""
+    return closed_form.write_chain(path, n, R, RHO_E)
 
 
 CHAIN = """

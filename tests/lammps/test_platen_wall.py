@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import closed_form
 from closed_form import ALPHA, BETA, CHI, E, NU, link_stiffness
 from concretedem.lammpsio import read_thermo
 from lmprun import LammpsError, run_deck
@@ -214,14 +215,9 @@ run ${n}
 N_CHAIN = 60
 
 
-def write_chain(path, n=N_CHAIN, z0=0.0):
-    lines = [f"chain of {n} elements along z\n", f"{n} atoms\n", "1 atom types\n",
-             "-0.01 0.01 xlo xhi\n", "-0.01 0.01 ylo yhi\n",
-             f"-0.01 {z0 + (n - 1) * 2 * R + 0.01!r} zlo zhi\n", "\nAtoms # sphere\n\n"]
-    lines += [f"{k + 1} 1 {2 * R!r} {RHO!r} 0 0 {z0 + k * 2 * R!r}\n" for k in range(n)]
-    Path(path).parent.mkdir(parents=True, exist_ok=True)
-    Path(path).write_text("".join(lines))
-    return path
+def write_chain(path, n=N_CHAIN):
+    """The chain of closed_form.write_chain with this file's elements."""
+    return closed_form.write_chain(path, n, R, RHO)
 
 
 CHAIN = """
