@@ -155,14 +155,20 @@ def variant_settings(name, base):
     return coeffs, style, " ".join([law] + extra).strip()
 
 
-def run_variant(name, args, base):
+def uniaxial_settings(name, args, base):
+    """(specimen, coefficients, run_uniaxial's keywords) of a variant's tests."""
     coeffs, style, law = variant_settings(name, base)
     specimen = Specimen(Path(args.data), args.length, np.pi * args.radius ** 2, args.radius)
-    folder = Path(args.out) / name
     common = dict(gamma=args.gamma, strain_rate=args.strain_rate, damping=args.damping,
                   dt_fraction=args.dt_fraction, loading=UNIAXIAL_STRESS, law=law,
                   shear_rupture=style.get("shear_rupture", "no"),
                   rotation=style.get("rotation", "no"), timeout=args.timeout)
+    return specimen, coeffs, common
+
+
+def run_variant(name, args, base):
+    specimen, coeffs, common = uniaxial_settings(name, args, base)
+    folder = Path(args.out) / name
     curves = {}
     for mode, kw in (("tension", dict(max_strain=args.tension_strain, ramp_strain=2e-5,
                                       stop_fraction=0.03)),
@@ -181,16 +187,11 @@ def run_map(name, args, base):
     """The compression test of a variant once more, stopped soon after its peak (at 0.9 of
     it), with the snapshot just past the peak (in.uniaxial's peak_dump): the data of its damage
     map. Returns the dump's path (kept: run again only when it is missing)."""
-    coeffs, style, law = variant_settings(name, base)
-    specimen = Specimen(Path(args.data), args.length, np.pi * args.radius ** 2, args.radius)
+    specimen, coeffs, common = uniaxial_settings(name, args, base)
     work = Path(args.out) / name / "map"
     dump = work / "peak.dump"
     if not (dump.is_file() and dump.stat().st_size > 0):
-        run_uniaxial(specimen, coeffs, work, mode="compression", gamma=args.gamma,
-                     strain_rate=args.strain_rate, damping=args.damping,
-                     dt_fraction=args.dt_fraction, loading=UNIAXIAL_STRESS, law=law,
-                     shear_rupture=style.get("shear_rupture", "no"),
-                     rotation=style.get("rotation", "no"), timeout=args.timeout,
+        run_uniaxial(specimen, coeffs, work, mode="compression", **common,
                      max_strain=args.compression_strain, ramp_strain=2e-4, stop_fraction=0.9,
                      stop_stress=3.0 * args.fc, peak_dump="peak")
     if not (dump.is_file() and dump.stat().st_size > 0):
