@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 using namespace LAMMPS_NS;
 using namespace ConcreteDEM;
@@ -57,14 +58,26 @@ static constexpr double LINKS_PER_ELEMENT_TOLERANCE = 0.05;
 
 using Link = FixConcreteLinks::Link;
 
-// adds a slot of the given state to the counts of "compute pair concrete" (contacts of
-// never-linked elements are not links)
-static inline void tally_link_state(double *counts, int state)
+namespace {
+// a per-atom array of 3-vectors (atom->x, v, f, ...) read as the contiguous block it is
+struct Rows3 {
+  double *first;
+  explicit Rows3(double **rows) : first(rows ? rows[0] : nullptr) {}
+  double *operator[](int i) const { return first + 3 * static_cast<bigint>(i); }
+};
+}    // namespace
+
+// adds the numbers of slots in each state to the counts of "compute pair concrete"
+// (contacts of never-linked elements are not links)
+static inline void tally_link_states(double *counts, const bigint *in_state)
 {
-  if (state == FixConcreteLinks::CONTACT) return;
-  counts[LINKS_CREATED] += 1.0;
-  counts[state == FixConcreteLinks::BROKEN ? LINKS_BROKEN : LINKS_INTACT] += 1.0;
-  if (state == FixConcreteLinks::SOFTENING) counts[LINKS_SOFTENING] += 1.0;
+  const double intact = in_state[FixConcreteLinks::INTACT];
+  const double softening = in_state[FixConcreteLinks::SOFTENING];
+  const double broken = in_state[FixConcreteLinks::BROKEN];
+  counts[LINKS_CREATED] += intact + softening + broken;
+  counts[LINKS_INTACT] += intact + softening;
+  counts[LINKS_BROKEN] += broken;
+  counts[LINKS_SOFTENING] += softening;
 }
 
 static constexpr double DEG2RAD = PI / 180.0;
@@ -633,6 +646,7 @@ double PairConcrete::init_one(int i, int j)
     reclose.assign(nlaw, 0);
     slip_law.assign(nlaw, SlipSoftening());
     moment_law.assign(nlaw, MomentLaw());
+    pair_law.assign(nlaw, PairLaw());
   }
   const Softening shape = c.softening > 1.5
       ? Softening::BILINEAR
@@ -646,6 +660,15 @@ double PairConcrete::init_one(int i, int j)
     reclose[m] = c.reclose > 0.5;
     slip_law[m] = SlipSoftening{c.slip_zeta};
     moment_law[m] = MomentLaw{c.rolling_beta, c.rolling_eta, c.twisting_beta, c.twisting_eta};
+    const bool plain_cap = !(c.sigma_sat > 0.0);
+    pair_law[m] = PairLaw{kn_scale[i][j],
+                          r,
+                          c.T,
+                          c.c,
+                          tan_phi_i[i][j],
+                          tan_phi_c[i][j],
+                          plain_cap,
+                          plain_cap && !slip_law[m].active() && !moment_law[m].active()};
   }
 
   // the communication cutoff must hold the longest link: its partner must be a ghost atom
@@ -708,10 +731,12 @@ void PairConcrete::create_links_if_requested()
 void PairConcrete::count_links_local(double *one)
 {
   for (int m = 0; m < NCOUNTS; m++) one[m] = 0.0;
+  bigint in_state[4] = {0, 0, 0, 0};
   for (int i = 0; i < atom->nlocal; i++) {
     const Link *block = links->links_of(i);
-    for (int k = 0; k < links->npartner[i]; k++) tally_link_state(one, block[k].state);
+    for (int k = 0; k < links->npartner[i]; k++) in_state[block[k].state]++;
   }
+  tally_link_states(one, in_state);
 }
 
 /* ----------------------------------------------------------------------
@@ -775,11 +800,9 @@ void PairConcrete::detect_contacts()
 template <int EVFLAG, int ROTATION, int RATE>
 double PairConcrete::eval(const double filter_weight, double *counts)
 {
-  double **x = atom->x;
-  double **v = atom->v;
-  double **f = atom->f;
-  double **omega = atom->omega;
-  double **torque = atom->torque;
+  // LAMMPS's per-atom 3-vectors are contiguous: row j is 3 j doubles on, without a load of
+  // the row pointer
+  const Rows3 x(atom->x), v(atom->v), f(atom->f), omega(atom->omega), torque(atom->torque);
   double *radius = atom->radius;
   int *type = atom->type;
   const int nlocal = atom->nlocal;
@@ -795,6 +818,8 @@ double PairConcrete::eval(const double filter_weight, double *counts)
   double *energy_friction = links->energy_friction;
   // the extra state of the slots (moments, plastic slip), when an option needs it
   const int nx = links->slot_extra;
+  // slots per state, for the counts of "compute pair concrete"
+  bigint in_state[4] = {0, 0, 0, 0};
 
   double contacts = 0.0;
   for (int i = 0; i < nlocal; i++) {
@@ -804,7 +829,10 @@ double PairConcrete::eval(const double filter_weight, double *counts)
     double *xblock = links->extras_of(i);
     const Vec3 xi = {x[i][0], x[i][1], x[i][2]};
     const Vec3 vi = {v[i][0], v[i][1], v[i][2]};
-    const int it = type[i];
+    const double radius_i = radius[i];
+    const std::size_t row = static_cast<std::size_t>(type[i]) * ntypes1;
+    // the force and torque on i, summed over its slots
+    Vec3 fi = {0.0, 0.0, 0.0}, ti_sum = {0.0, 0.0, 0.0};
     int kept = 0;
     for (int k = 0; k < nslot; k++) {
       Link &l = block[k];
@@ -814,7 +842,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         // (counts, link/local), a contact is over; a link that holds is an error
         if (l.state == FixConcreteLinks::INTACT || l.state == FixConcreteLinks::SOFTENING)
           missing_partner(i, l.partner);
-        tally_link_state(counts, l.state);
+        in_state[l.state]++;
         if (l.state == FixConcreteLinks::BROKEN || !advance) {
           if (kept != k) links->move_slot(i, k, kept);
           kept++;
@@ -831,14 +859,14 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         dx = Vec3{x[j][0], x[j][1], x[j][2]} - xi;
       }
       const Vec3 dv = Vec3{v[j][0], v[j][1], v[j][2]} - vi;
-      const double D = norm(dx);
+      const double r2 = dot(dx, dx);
+      const double D = std::sqrt(r2);
       const Vec3 n = (1.0 / D) * dx;
-      const int jt = type[j];
-      const Coeffs &cf = coeffs[it][jt];
-      const std::size_t law = static_cast<std::size_t>(it) * ntypes1 + jt;
-      const NormalLaw &normal = normal_law[law];
-      const double S = interaction_surface(radius[i], radius[j]);
-      const double rsum = radius[i] + radius[j];
+      const std::size_t law = row + type[j];
+      const PairLaw &pl = pair_law[law];
+      const double radius_j = radius[j];
+      const double S = interaction_surface(radius_i, radius_j);
+      const double rsum = radius_i + radius_j;
       double *xs = nx ? xblock + static_cast<bigint>(k) * nx : nullptr;
       // the stiffness and cap of the shear spring at this step, which the moments scale with;
       // let_go: the pair broke or separated, its moments are released
@@ -850,7 +878,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       Vec3 vt = dv - dot(dv, n) * n;
       double la = 0.0, lb = 0.0;
       if (ROTATION) {
-        la = D * radius[i] / rsum;
+        la = D * radius_i / rsum;
         lb = D - la;
         const Vec3 spin = la * Vec3{omega[i][0], omega[i][1], omega[i][2]} +
             lb * Vec3{omega[j][0], omega[j][1], omega[j][2]};
@@ -859,6 +887,57 @@ double PairConcrete::eval(const double filter_weight, double *counts)
 
       Vec3 Fs = {l.fs[0], l.fs[1], l.fs[2]};
       int state = l.state;
+
+      // force on b: -N n + Fs; on a the opposite; and the torques of Fs about the centres
+      auto apply = [&](const Vec3 &fb, const Vec3 &shear) {
+        fi = fi - fb;
+        f[j][0] += fb.x;
+        f[j][1] += fb.y;
+        f[j][2] += fb.z;
+        if (ROTATION) {
+          const Vec3 t = cross(n, shear);
+          ti_sum = ti_sum - la * t;
+          torque[j][0] -= lb * t.x;
+          torque[j][1] -= lb * t.y;
+          torque[j][2] -= lb * t.z;
+        }
+      };
+
+      // the elastic path of an intact link under the paper's shear cap, strictly below its
+      // tensile strength and its shear cap (neither rupture nor a return to the cap): the
+      // general path below gives the same numbers with all of its branches
+      if (state == FixConcreteLinks::INTACT && pl.plain && advance) {
+        const double Kn = pl.kn_scale * S / l.d0;
+        const double u = D - l.d0;
+        double edot = 0.0, dif = 1.0;
+        if (RATE) {
+          edot = filtered_strain_rate(l.edot, pair_strain_rate(dx, dv), filter_weight);
+          dif = rate.dif(edot);
+        }
+        const double N = Kn * u;
+        if (N < pl.T * S * dif) {
+          const double Ks = pl.ratio * Kn;
+          const double cohesion = cohesion_rated ? pl.c * dif : pl.c;
+          const Vec3 trial = trial_shear(Fs, n, dx, r2, dt_shear * vt, Ks);
+          const double cap = link_shear_cap(cohesion, S, N, pl.tan_phi_i);
+          if (cap > 0.0 && dot(trial, trial) < cap * cap) {
+            const Vec3 fb = trial - N * n;
+            apply(fb, trial);
+            if (EVFLAG)
+              ev_tally_xyz(i, j, nlocal, 1, 0.5 * N * u + shear_energy(trial, Ks), 0.0, -fb.x,
+                           -fb.y, -fb.z, -dx.x, -dx.y, -dx.z);
+            in_state[FixConcreteLinks::INTACT]++;
+            l.fs[0] = trial.x;
+            l.fs[1] = trial.y;
+            l.fs[2] = trial.z;
+            if (RATE) l.edot = edot;
+            if (kept != k) links->move_slot(i, k, kept);
+            kept++;
+            continue;
+          }
+        }
+      }
+
       double N = 0.0, energy = 0.0;
       double edot = state == FixConcreteLinks::INTACT ? l.edot : 0.0;
       double dissipated_damage = 0.0, dissipated_friction = 0.0;
@@ -867,10 +946,10 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       st.u_max = state == FixConcreteLinks::INTACT ? 0.0 : l.umax;
       st.strength = l.strength;
       if (state == FixConcreteLinks::INTACT || state == FixConcreteLinks::SOFTENING) {
-        const double Kn = kn_scale[it][jt] * S / l.d0;
-        const double Ks = ratio[it][jt] * Kn;
+        const double Kn = pl.kn_scale * S / l.d0;
+        const double Ks = pl.ratio * Kn;
         const double u = D - l.d0;
-        const double TS = cf.T * S;
+        const double TS = pl.T * S;
         st.softening = state == FixConcreteLinks::SOFTENING;
         // the rate law sets the strength until onset; then the branch is frozen (Section 5)
         double dif = 1.0;
@@ -886,6 +965,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           N = Kn * u;    // the elastic path (also in compression): no sub-model is asked
         } else {
           const double u_max_before = st.u_max, strength_before = st.strength;
+          const NormalLaw &normal = normal_law[law];
           N = normal.force(u, Kn, TS * dif, st);
           if (st.softening)
             dissipated_damage = normal.dissipation(st.u_max, Kn, st.strength) -
@@ -900,21 +980,26 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           Fs = {0.0, 0.0, 0.0};
         } else {
           state = st.softening ? FixConcreteLinks::SOFTENING : FixConcreteLinks::INTACT;
-          const double cohesion_intact = cohesion_rated ? cf.c * dif : cf.c;
+          const double cohesion_intact = cohesion_rated ? pl.c * dif : pl.c;
           // slip softening: the plastic slip so far lowers the cohesion
           const SlipSoftening &slip = slip_law[law];
           const double slip_damage = slip.active()
               ? slip.damage(xs[FixConcreteLinks::X_SLIP], cohesion_intact * S, Ks)
               : 0.0;
           const double cohesion = cohesion_intact * (1.0 - slip_damage);
-          const Vec3 trial = trial_shear(Fs, n, dt_shear * vt, Ks);
+          const Vec3 trial = trial_shear(Fs, n, dx, r2, dt_shear * vt, Ks);
           const double trial2 = dot(trial, trial);
           // the paper's cap unless an option of the cap applies to this link
-          const ShearCap &shear = shear_cap[law];
-          const double damage = shear.damage(normal, st, Kn);
-          const double cap = shear.sigma_sat > 0.0 || damage > 0.0
-              ? shear.cap_for_trial(cohesion, S, N, damage, trial2)
-              : link_shear_cap(cohesion, S, N, shear.tan_phi);
+          double cap;
+          if (pl.plain_cap && !st.softening) {
+            cap = link_shear_cap(cohesion, S, N, pl.tan_phi_i);
+          } else {
+            const ShearCap &shear = shear_cap[law];
+            const double damage = shear.damage(normal_law[law], st, Kn);
+            cap = shear.sigma_sat > 0.0 || damage > 0.0
+                ? shear.cap_for_trial(cohesion, S, N, damage, trial2)
+                : link_shear_cap(cohesion, S, N, shear.tan_phi);
+          }
           bool rupture = rupture_on && advance && shear_reaches_cap(trial, cap);
           if (rupture && slip.active()) {
             // the link slips; it breaks once its cohesion is gone
@@ -941,8 +1026,8 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         // contact only (Section 4); a broken link keeps the reference min(D0, Ra + Rb)
         const double Dref =
             contact_reference_distance(rsum, state == FixConcreteLinks::BROKEN, l.d0, reclose[law]);
-        const double Kn = kn_scale[it][jt] * S / Dref;
-        const double Ks = ratio[it][jt] * Kn;
+        const double Kn = pl.kn_scale * S / Dref;
+        const double Ks = pl.ratio * Kn;
         N = contact_normal_force(D, Dref, Kn);
         if (!breaks) {
           Ks_now = Ks;
@@ -953,9 +1038,9 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           Fs = {0.0, 0.0, 0.0};    // separated: the shear history resets
           keep = state == FixConcreteLinks::BROKEN;
         } else {
-          const Vec3 trial = trial_shear(Fs, n, dt_shear * vt, Ks);
+          const Vec3 trial = trial_shear(Fs, n, dx, r2, dt_shear * vt, Ks);
           double released;
-          const double cap = contact_shear_cap(N, tan_phi_c[it][jt]);
+          const double cap = contact_shear_cap(N, pl.tan_phi_c);
           Fs = cap_shear(trial, cap, Ks, released);
           dissipated_friction += released;
           if (EVFLAG || breaks) energy = 0.5 * N * (D - Dref) + shear_energy(Fs, Ks);
@@ -966,17 +1051,9 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         if (breaks) dissipated_damage -= energy;
       }
 
-      // force on b: -N n + Fs; on a the opposite
       const Vec3 fb = Fs - N * n;
-      f[i][0] -= fb.x;
-      f[i][1] -= fb.y;
-      f[i][2] -= fb.z;
-      f[j][0] += fb.x;
-      f[j][1] += fb.y;
-      f[j][2] += fb.z;
+      apply(fb, Fs);
       if (ROTATION) {
-        const Vec3 t = cross(n, Fs);
-        Vec3 ti = -la * t, tj = -lb * t;
         const MomentLaw &moment = moment_law[law];
         if (xs && moment.active()) {
           // rolling and twisting resistance: a couple on b (and its opposite on a) against
@@ -1002,8 +1079,10 @@ double PairConcrete::eval(const double filter_weight, double *counts)
             Mt = 0.0;
           }
           const Vec3 M = Mr + Mt * n;
-          ti = ti - M;
-          tj = tj + M;
+          ti_sum = ti_sum - M;
+          torque[j][0] += M.x;
+          torque[j][1] += M.y;
+          torque[j][2] += M.z;
           if (advance) {
             xs[FixConcreteLinks::X_ROLL] = Mr.x;
             xs[FixConcreteLinks::X_ROLL + 1] = Mr.y;
@@ -1011,18 +1090,12 @@ double PairConcrete::eval(const double filter_weight, double *counts)
             xs[FixConcreteLinks::X_TWIST] = Mt;
           }
         }
-        torque[i][0] += ti.x;
-        torque[i][1] += ti.y;
-        torque[i][2] += ti.z;
-        torque[j][0] += tj.x;
-        torque[j][1] += tj.y;
-        torque[j][2] += tj.z;
       }
       // tallied as with newton on: the partner's share returns by reverse communication
       if (EVFLAG)
         ev_tally_xyz(i, j, nlocal, 1, energy, 0.0, -fb.x, -fb.y, -fb.z, -dx.x, -dx.y, -dx.z);
 
-      tally_link_state(counts, state);
+      in_state[state]++;
 
       if (!advance) {
         kept++;
@@ -1046,7 +1119,16 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       kept++;
     }
     links->npartner[i] = kept;
+    f[i][0] += fi.x;
+    f[i][1] += fi.y;
+    f[i][2] += fi.z;
+    if (ROTATION) {
+      torque[i][0] += ti_sum.x;
+      torque[i][1] += ti_sum.y;
+      torque[i][2] += ti_sum.z;
+    }
   }
+  tally_link_states(counts, in_state);
   return contacts;
 }
 
@@ -1066,13 +1148,12 @@ void PairConcrete::compute(int eflag, int vflag)
   const bool advance = !update->setupflag;
   const bool rate_on = rate.edot_s > 0.0;
   double counts[NCOUNTS] = {0.0};
-  periodicity[0] = domain->xperiodic;
-  periodicity[1] = domain->yperiodic;
-  periodicity[2] = domain->zperiodic;
+  const int periodicity[3] = {domain->xperiodic, domain->yperiodic, domain->zperiodic};
   prd[0] = domain->xprd;
   prd[1] = domain->yprd;
   prd[2] = domain->zprd;
-  for (int k = 0; k < 3; k++) half_prd[k] = 0.5 * prd[k];
+  for (int k = 0; k < 3; k++)
+    half_prd[k] = periodicity[k] ? 0.5 * prd[k] : std::numeric_limits<double>::infinity();
 
   // with newton off LAMMPS neither clears nor returns forces on ghost atoms
   if (!newton) {

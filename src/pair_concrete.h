@@ -93,6 +93,14 @@ class PairConcrete : public Pair {
   double **kn_scale;    // E (alpha + r) / (beta + chi r): Kn = kn_scale S / D0
   double **ratio;       // Ks / Kn
   double **tan_phi_i, **tan_phi_c;
+  // what the link loop asks of a type pair at every link, in one place per pair,
+  // [i * (ntypes + 1) + j], set by init_one
+  struct PairLaw {
+    double kn_scale, ratio, T, c, tan_phi_i, tan_phi_c;
+    bool plain_cap;    // an intact link's shear cap is the paper's (no sigma_sat)
+    bool plain;        // and neither slip softening nor moments: the elastic path of eval
+  };
+  std::vector<PairLaw> pair_law;
   // the sub-models of the law per type pair, [i * (ntypes + 1) + j], set by init_one
   std::vector<ConcreteDEM::NormalLaw> normal_law;
   std::vector<ConcreteDEM::ShearCap> shear_cap;
@@ -125,17 +133,20 @@ class PairConcrete : public Pair {
   void estimate_critical_timestep();
   void set_rate_filter();
   [[noreturn]] void missing_partner(int i, tagint partner);
-  // dx to the nearest periodic image, orthogonal box
+  // dx to the nearest periodic image, orthogonal box (half_prd is infinite along a
+  // direction that is not periodic)
+  static inline double nearest_image(double d, double prd, double half_prd)
+  {
+    while (d > half_prd) d -= prd;
+    while (d < -half_prd) d += prd;
+    return d;
+  }
   inline void minimum_image_orthogonal(ConcreteDEM::Vec3 &dx) const
   {
-    double *d[3] = {&dx.x, &dx.y, &dx.z};
-    for (int k = 0; k < 3; k++) {
-      if (!periodicity[k]) continue;
-      while (*d[k] > half_prd[k]) *d[k] -= prd[k];
-      while (*d[k] < -half_prd[k]) *d[k] += prd[k];
-    }
+    dx.x = nearest_image(dx.x, prd[0], half_prd[0]);
+    dx.y = nearest_image(dx.y, prd[1], half_prd[1]);
+    dx.z = nearest_image(dx.z, prd[2], half_prd[2]);
   }
-  int periodicity[3];
   double prd[3], half_prd[3];
 };
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 using namespace ConcreteDEM;
 
@@ -94,6 +95,30 @@ TEST(ShearLaw, RotationKeepsMagnitudeAndMakesForceTangent)
   const Vec3 r = rotate_shear(Fs, n);
   EXPECT_NEAR(norm(r), 5.0, 1e-12);
   EXPECT_NEAR(dot(r, n), 0.0, 1e-12);
+}
+
+// Small turns, where rotate_shear scales by its series, and larger ones, where it takes the
+// square root: against the exact scale |Fs| / |t| in long double, to a few round-offs.
+TEST(ShearLaw, RotationOfSmallAndLargeTurnsMatchesExactScale)
+{
+  const Vec3 Fs{3.0, -4.0, 1.5};
+  const Vec3 p = (1.0 / norm(Fs)) * Fs;
+  const Vec3 q = (1.0 / norm(cross(p, Vec3{0.0, 0.0, 1.0}))) * cross(p, Vec3{0.0, 0.0, 1.0});
+  for (double angle : {1e-9, 1e-7, 1e-5, 1e-3, 5e-3, 9.9e-3, 1.01e-2, 3e-2, 0.3, 1.2}) {
+    // n makes 90 degrees minus angle with Fs: x = sin^2(angle)
+    const Vec3 n = std::cos(angle) * q + std::sin(angle) * p;
+    const Vec3 r = rotate_shear(Fs, n);
+    const long double fn =
+        (long double) Fs.x * n.x + (long double) Fs.y * n.y + (long double) Fs.z * n.z;
+    const long double tx = Fs.x - fn * n.x, ty = Fs.y - fn * n.y, tz = Fs.z - fn * n.z;
+    const long double scale =
+        std::sqrt(((long double) dot(Fs, Fs)) / (tx * tx + ty * ty + tz * tz));
+    const double tol = 8.0 * std::numeric_limits<double>::epsilon() * norm(Fs);
+    EXPECT_NEAR(r.x, (double) (scale * tx), tol) << "angle " << angle;
+    EXPECT_NEAR(r.y, (double) (scale * ty), tol) << "angle " << angle;
+    EXPECT_NEAR(r.z, (double) (scale * tz), tol) << "angle " << angle;
+    EXPECT_NEAR(norm(r), norm(Fs), tol);
+  }
 }
 
 TEST(ShearLaw, CapsOfLinkAndContact)
