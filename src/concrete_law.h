@@ -223,18 +223,19 @@ inline double link_normal_force(double u, double Kn, double TS, double zeta, Lin
 // 35/128 x^4, is under 3e-17, below the round-off of a double.
 constexpr double ROTATE_SERIES_LIMIT = 1.0e-4;
 
-// Rotates the stored shear force into the plane normal to n (unit), keeping its magnitude:
-// the tangential part t = Fs - (Fs.n) n scaled by |Fs| / |t| = 1 / sqrt(1 - x), x =
-// (Fs.n)^2 / |Fs|^2. A pair turns little in a step, so x is small and the scale is a series
-// in x (no square root). With the centre line dx (n = dx / |dx|, r2 = |dx|^2), x is taken
-// as (Fs.dx)^2 / (|Fs|^2 r2), which does not wait for the square root that gives n.
-inline Vec3 rotate_shear(const Vec3 &Fs, const Vec3 &n, const Vec3 &dx, double r2)
+// Rotates the stored shear force into the plane normal to the centre line dx, keeping its
+// magnitude: the tangential part t = Fs - (Fs.n) n, n = dx / |dx|, scaled by |Fs| / |t| =
+// 1 / sqrt(1 - x), x = (Fs.n)^2 / |Fs|^2. A pair turns little in a step, so x is small and
+// the scale is a series in x. Both come from inv_r2 = 1 / |dx|^2 without the square root
+// of |dx|^2, so the link loop's shear force does not wait for it.
+inline Vec3 rotate_shear(const Vec3 &Fs, const Vec3 &dx, double inv_r2)
 {
   const double p = dot(Fs, dx);
   if (p == 0.0) return Fs;    // already tangent (also Fs = 0)
   const double F2 = dot(Fs, Fs);
-  const double x = p * p / (r2 * F2);
-  const Vec3 t = Fs - dot(Fs, n) * n;
+  const double q = p * inv_r2;    // (Fs.n) / |dx|
+  const Vec3 t = Fs - q * dx;
+  const double x = p * q * (1.0 / F2);
   if (x < ROTATE_SERIES_LIMIT) {
     const double x2 = x * x;
     return (1.0 + 0.5 * x + x2 * (0.375 + 0.3125 * x)) * t;
@@ -244,9 +245,10 @@ inline Vec3 rotate_shear(const Vec3 &Fs, const Vec3 &n, const Vec3 &dx, double r
   return std::sqrt(F2 / t2) * t;
 }
 
+// The same about a unit normal n.
 inline Vec3 rotate_shear(const Vec3 &Fs, const Vec3 &n)
 {
-  return rotate_shear(Fs, n, n, 1.0);
+  return rotate_shear(Fs, n, 1.0);
 }
 
 // Scales Fs down to the cap Fs_max; a non-positive cap gives zero shear force.
@@ -271,11 +273,10 @@ inline Vec3 trial_shear(const Vec3 &Fs, const Vec3 &n, const Vec3 &dUs, double K
   return rotate_shear(Fs, n) - Ks * dUs;
 }
 
-// The same for a pair whose centre line dx (|dx|^2 = r2) is known (rotate_shear).
-inline Vec3 trial_shear(const Vec3 &Fs, const Vec3 &n, const Vec3 &dx, double r2, const Vec3 &dUs,
-                        double Ks)
+// The same about the centre line dx, inv_r2 = 1 / |dx|^2 (rotate_shear).
+inline Vec3 trial_shear(const Vec3 &Fs, const Vec3 &dx, double inv_r2, const Vec3 &dUs, double Ks)
 {
-  return rotate_shear(Fs, n, dx, r2) - Ks * dUs;
+  return rotate_shear(Fs, dx, inv_r2) - Ks * dUs;
 }
 
 // Shear rupture (an extension of the paper, option shear_rupture): the trial force reaches

@@ -859,9 +859,12 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         dx = Vec3{x[j][0], x[j][1], x[j][2]} - xi;
       }
       const Vec3 dv = Vec3{v[j][0], v[j][1], v[j][2]} - vi;
+      // the shear force and the tangential velocity are projections on dx / |dx|^2, which
+      // do not wait for the square root of D (rotate_shear)
       const double r2 = dot(dx, dx);
+      const double inv_r2 = 1.0 / r2;
       const double D = std::sqrt(r2);
-      const Vec3 n = (1.0 / D) * dx;
+      const Vec3 n = (D * inv_r2) * dx;
       const std::size_t law = row + type[j];
       const PairLaw &pl = pair_law[law];
       const double radius_j = radius[j];
@@ -875,7 +878,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
 
       // tangential velocity of b relative to a at the contact point, which divides the
       // centre line in the ratio of the radii
-      Vec3 vt = dv - dot(dv, n) * n;
+      Vec3 vt = dv - (dot(dv, dx) * inv_r2) * dx;
       double la = 0.0, lb = 0.0;
       if (ROTATION) {
         la = D * radius_i / rsum;
@@ -918,7 +921,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         if (N < pl.T * S * dif) {
           const double Ks = pl.ratio * Kn;
           const double cohesion = cohesion_rated ? pl.c * dif : pl.c;
-          const Vec3 trial = trial_shear(Fs, n, dx, r2, dt_shear * vt, Ks);
+          const Vec3 trial = trial_shear(Fs, dx, inv_r2, dt_shear * vt, Ks);
           const double cap = link_shear_cap(cohesion, S, N, pl.tan_phi_i);
           if (cap > 0.0 && dot(trial, trial) < cap * cap) {
             const Vec3 fb = trial - N * n;
@@ -987,7 +990,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
               ? slip.damage(xs[FixConcreteLinks::X_SLIP], cohesion_intact * S, Ks)
               : 0.0;
           const double cohesion = cohesion_intact * (1.0 - slip_damage);
-          const Vec3 trial = trial_shear(Fs, n, dx, r2, dt_shear * vt, Ks);
+          const Vec3 trial = trial_shear(Fs, dx, inv_r2, dt_shear * vt, Ks);
           const double trial2 = dot(trial, trial);
           // the paper's cap unless an option of the cap applies to this link
           double cap;
@@ -1038,7 +1041,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           Fs = {0.0, 0.0, 0.0};    // separated: the shear history resets
           keep = state == FixConcreteLinks::BROKEN;
         } else {
-          const Vec3 trial = trial_shear(Fs, n, dx, r2, dt_shear * vt, Ks);
+          const Vec3 trial = trial_shear(Fs, dx, inv_r2, dt_shear * vt, Ks);
           double released;
           const double cap = contact_shear_cap(N, pl.tan_phi_c);
           Fs = cap_shear(trial, cap, Ks, released);
