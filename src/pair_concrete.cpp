@@ -818,6 +818,8 @@ double PairConcrete::eval(const double filter_weight, double *counts)
   double *energy_friction = links->energy_friction;
   // the extra state of the slots (moments, plastic slip), when an option needs it
   const int nx = links->slot_extra;
+  // the atom map read directly when it is an array (Atom::map is virtual)
+  const int *map_array = atom->map_style == Atom::MAP_ARRAY ? atom->get_map_array() : nullptr;
   // slots per state, for the counts of "compute pair concrete"
   bigint in_state[4] = {0, 0, 0, 0};
 
@@ -836,7 +838,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
     int kept = 0;
     for (int k = 0; k < nslot; k++) {
       Link &l = block[k];
-      int j = atom->map(l.partner);
+      int j = map_array ? map_array[l.partner] : atom->map(l.partner);
       if (j < 0) {
         // a partner beyond the ghost cutoff cannot touch: a broken link stays in the store
         // (counts, link/local), a contact is over; a link that holds is an error
