@@ -833,6 +833,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
     const Vec3 vi = {v[i][0], v[i][1], v[i][2]};
     const double radius_i = radius[i];
     const std::size_t row = static_cast<std::size_t>(type[i]) * ntypes1;
+    const PairLaw *pair_law_row = pair_law.data() + row;
     // the force and torque on i, summed over its slots
     Vec3 fi = {0.0, 0.0, 0.0}, ti_sum = {0.0, 0.0, 0.0};
     int kept = 0;
@@ -868,7 +869,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       const double D = std::sqrt(r2);
       const Vec3 n = (D * inv_r2) * dx;
       const std::size_t law = row + type[j];
-      const PairLaw &pl = pair_law[law];
+      const PairLaw &pl = pair_law_row[type[j]];
       const double radius_j = radius[j];
       const double S = interaction_surface(radius_i, radius_j);
       const double rsum = radius_i + radius_j;
