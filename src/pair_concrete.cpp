@@ -87,8 +87,7 @@ static constexpr double DEG2RAD = PI / 180.0;
 PairConcrete::PairConcrete(LAMMPS *lmp) :
     Pair(lmp), gamma(1.0), links_setup(1), rate_kind(RATE_NONE), rate_tau(-1.0), rate_cohesion(0),
     tau(0.0), shear_rupture(0), shear_rupture_given(0), rotation_given(0), timestep_stop(1),
-    coeff_source("pair_coeff"), coeffs(nullptr), kn_scale(nullptr), ratio(nullptr),
-    tan_phi_i(nullptr), tan_phi_c(nullptr), rotation(0), maxrad(0.0), dt_critical(0.0),
+    coeff_source("pair_coeff"), coeffs(nullptr), rotation(0), maxrad(0.0), dt_critical(0.0),
     links(nullptr), candidates_built(-1), reverse_mode(REVERSE_FORCES), stiffness(nullptr)
 {
   single_enable = 0;
@@ -128,10 +127,6 @@ PairConcrete::~PairConcrete()
     memory->destroy(setflag);
     memory->destroy(cutsq);
     memory->destroy(coeffs);
-    memory->destroy(kn_scale);
-    memory->destroy(ratio);
-    memory->destroy(tan_phi_i);
-    memory->destroy(tan_phi_c);
   }
 }
 
@@ -146,10 +141,6 @@ void PairConcrete::allocate()
     for (int j = i; j < n; j++) setflag[i][j] = 0;
   memory->create(cutsq, n, n, "pair:cutsq");
   memory->create(coeffs, n, n, "pair:coeffs");
-  memory->create(kn_scale, n, n, "pair:kn_scale");
-  memory->create(ratio, n, n, "pair:ratio");
-  memory->create(tan_phi_i, n, n, "pair:tan_phi_i");
-  memory->create(tan_phi_c, n, n, "pair:tan_phi_c");
 }
 
 /* ----------------------------------------------------------------------
@@ -631,10 +622,8 @@ double PairConcrete::init_one(int i, int j)
     error->all(FLERR, "Pair style concrete: pair_coeff missing for atom types {} {}", i, j);
   const Coeffs &c = coeffs[i][j];
   const double r = stiffness_ratio(c.nu, {c.alpha, c.beta, c.chi});
-  kn_scale[i][j] = kn_scale[j][i] = c.E * (c.alpha + r) / (c.beta + c.chi * r);
-  ratio[i][j] = ratio[j][i] = r;
-  tan_phi_i[i][j] = tan_phi_i[j][i] = tan(c.phi_i * DEG2RAD);
-  tan_phi_c[i][j] = tan_phi_c[j][i] = tan(c.phi_c * DEG2RAD);
+  const double kn_scale = c.E * (c.alpha + r) / (c.beta + c.chi * r);
+  const double tan_phi_i = tan(c.phi_i * DEG2RAD), tan_phi_c = tan(c.phi_c * DEG2RAD);
   coeffs[j][i] = c;
 
   // the sub-models of the law, chosen once
@@ -652,7 +641,7 @@ double PairConcrete::init_one(int i, int j)
       ? Softening::BILINEAR
       : (c.softening > 0.5 ? Softening::EXPONENTIAL : Softening::LINEAR);
   const NormalLaw nl{shape, c.zeta, c.knee_force, c.knee_zeta};
-  const ShearCap sc{tan_phi_i[i][j], c.cohesion_damage > 0.5, c.sigma_sat, c.cohesion_damage > 1.5};
+  const ShearCap sc{tan_phi_i, c.cohesion_damage > 0.5, c.sigma_sat, c.cohesion_damage > 1.5};
   for (const std::size_t m :
        {static_cast<std::size_t>(i) * ntypes1 + j, static_cast<std::size_t>(j) * ntypes1 + i}) {
     normal_law[m] = nl;
@@ -661,14 +650,10 @@ double PairConcrete::init_one(int i, int j)
     slip_law[m] = SlipSoftening{c.slip_zeta};
     moment_law[m] = MomentLaw{c.rolling_beta, c.rolling_eta, c.twisting_beta, c.twisting_eta};
     const bool plain_cap = !(c.sigma_sat > 0.0);
-    pair_law[m] = PairLaw{kn_scale[i][j],
-                          r,
-                          c.T,
-                          c.c,
-                          tan_phi_i[i][j],
-                          tan_phi_c[i][j],
-                          plain_cap,
-                          plain_cap && !slip_law[m].active() && !moment_law[m].active()};
+    pair_law[m] = PairLaw{kn_scale,  r,
+                          c.T,       c.c,
+                          tan_phi_i, tan_phi_c,
+                          plain_cap, plain_cap && !slip_law[m].active() && !moment_law[m].active()};
   }
 
   // the communication cutoff must hold the longest link: its partner must be a ghost atom
@@ -1319,21 +1304,21 @@ void PairConcrete::estimate_critical_timestep()
       const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
       const double D = sqrt(dx * dx + dy * dy + dz * dz);
       const double rsum = radius[i] + radius[j];
+      const int law = type[i] * ntypes1 + type[j];
       double dref = l.d0;
       if (l.state == FixConcreteLinks::BROKEN || l.state == FixConcreteLinks::CONTACT) {
-        const int m = type[i] * ntypes1 + type[j];
-        dref =
-            contact_reference_distance(rsum, l.state == FixConcreteLinks::BROKEN, l.d0, reclose[m]);
+        dref = contact_reference_distance(rsum, l.state == FixConcreteLinks::BROKEN, l.d0,
+                                          reclose[law]);
         if (D >= dref) continue;    // not touching
       }
-      const int it = type[i], jt = type[j];
-      const double Kn = kn_scale[it][jt] * interaction_surface(radius[i], radius[j]) / dref;
-      const double Ks = ratio[it][jt] * Kn;
+      const PairLaw &pl = pair_law[law];
+      const double Kn = pl.kn_scale * interaction_surface(radius[i], radius[j]) / dref;
+      const double Ks = pl.ratio * Kn;
       double ki = MAX(Kn, Ks), kj = ki;
       if (rotation) {
         const double la = D * radius[i] / rsum, lb = D - la;
         // a rolling or twisting spring K turns each element like 2.5 K / R^2
-        const MomentLaw &moment = moment_law[it * ntypes1 + jt];
+        const MomentLaw &moment = moment_law[law];
         const double Rm = MomentLaw::radius(radius[i], radius[j]);
         const double Km = MAX(moment.beta_r, moment.beta_t) * Ks * Rm * Rm;
         ki += ROTATIONAL_WEIGHT * (Ks * (la * la) + Km) / (radius[i] * radius[i]);
@@ -1466,29 +1451,28 @@ void PairConcrete::link_view(int i, int k, LinkView &view)
   const Vec3 dx = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
   view.D = norm(dx);
 
-  const int it = type[i], jt = type[j];
+  const int law = type[i] * ntypes1 + type[j];
+  const PairLaw &pl = pair_law[law];
   const double S = interaction_surface(radius[i], radius[j]);
   const double rsum = radius[i] + radius[j];
   if (l.state == FixConcreteLinks::INTACT || l.state == FixConcreteLinks::SOFTENING)
-    view.Kn = kn_scale[it][jt] * S / l.d0;
+    view.Kn = pl.kn_scale * S / l.d0;
   if (l.state == FixConcreteLinks::INTACT) {
     // after compute() an intact link is below its strength: elastic
-    view.N = kn_scale[it][jt] * S / l.d0 * (view.D - l.d0);
+    view.N = pl.kn_scale * S / l.d0 * (view.D - l.d0);
   } else if (l.state == FixConcreteLinks::SOFTENING) {
     LinkNormalState st;    // a copy: the stored state does not change
     st.u_max = l.umax;
     st.strength = l.strength;
     st.softening = true;
-    view.N = normal_law[it * ntypes1 + jt].force(view.D - l.d0, kn_scale[it][jt] * S / l.d0,
-                                                 l.strength, st);
+    view.N = normal_law[law].force(view.D - l.d0, pl.kn_scale * S / l.d0, l.strength, st);
   } else {
     const bool was_linked = l.state == FixConcreteLinks::BROKEN;
-    const double Dref =
-        contact_reference_distance(rsum, was_linked, l.d0, reclose[it * ntypes1 + jt]);
-    view.N = contact_normal_force(view.D, Dref, kn_scale[it][jt] * S / Dref);
-    if (view.D < Dref) view.Kn = kn_scale[it][jt] * S / Dref;
+    const double Dref = contact_reference_distance(rsum, was_linked, l.d0, reclose[law]);
+    view.N = contact_normal_force(view.D, Dref, pl.kn_scale * S / Dref);
+    if (view.D < Dref) view.Kn = pl.kn_scale * S / Dref;
   }
-  view.Ks = ratio[it][jt] * view.Kn;
+  view.Ks = pl.ratio * view.Kn;
 }
 
 /* ---------------------------------------------------------------------- */

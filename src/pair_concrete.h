@@ -89,12 +89,10 @@ class PairConcrete : public Pair {
   int timestep_stop;            // 1: a time step above the critical estimate is an error
   std::string coeff_source;     // the parameter file (or "pair_coeff") of the last pair_coeff
 
-  Coeffs **coeffs;      // per type pair
-  double **kn_scale;    // E (alpha + r) / (beta + chi r): Kn = kn_scale S / D0
-  double **ratio;       // Ks / Kn
-  double **tan_phi_i, **tan_phi_c;
+  Coeffs **coeffs;    // per type pair
   // what the link loop asks of a type pair at every link, in one place per pair,
-  // [i * (ntypes + 1) + j], set by init_one
+  // [i * (ntypes + 1) + j], set by init_one: kn_scale = E (alpha + r) / (beta + chi r), so
+  // that Kn = kn_scale S / D0; ratio = r = Ks / Kn
   struct PairLaw {
     double kn_scale, ratio, T, c, tan_phi_i, tan_phi_c;
     bool plain_cap;    // an intact link's shear cap is the paper's (no sigma_sat)
