@@ -46,6 +46,15 @@ inline double norm(const Vec3 &a)
 
 constexpr double PI = 3.14159265358979323846;
 
+// d to its nearest periodic image along a direction of length prd, half_prd = prd / 2
+// (infinite along a direction that is not periodic)
+inline double nearest_image(double d, double prd, double half_prd)
+{
+  while (d > half_prd) d -= prd;
+  while (d < -half_prd) d += prd;
+  return d;
+}
+
 /* ---------------------------------------------------------------------
    Macro-micro relations (Section 3, Eq. 3 inverted, Eq. 4)
 ------------------------------------------------------------------------ */

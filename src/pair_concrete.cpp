@@ -8,6 +8,7 @@
 #include "atom.h"
 #include "comm.h"
 #include "concrete_cells.h"
+#include "concrete_lanes.h"
 #include "concrete_params.h"
 #include "domain.h"
 #include "error.h"
@@ -807,6 +808,13 @@ double PairConcrete::eval(const double filter_weight, double *counts)
   const int *map_array = atom->map_style == Atom::MAP_ARRAY ? atom->get_map_array() : nullptr;
   // slots per state, for the counts of "compute pair concrete"
   bigint in_state[4] = {0, 0, 0, 0};
+#if CONCRETE_DEM_LANES
+  // two slots at a time on the elastic path, where the nearest image is arithmetic or none
+  const bool two_at_once = !EVFLAG && !ROTATION && advance && (!periodic || fast_image);
+  const Lanes prd_x = {prd[0], prd[0]}, prd_y = {prd[1], prd[1]}, prd_z = {prd[2], prd[2]};
+  const Lanes inv_x = {inv_prd[0], inv_prd[0]}, inv_y = {inv_prd[1], inv_prd[1]},
+              inv_z = {inv_prd[2], inv_prd[2]};
+#endif
 
   double contacts = 0.0;
   for (int i = 0; i < nlocal; i++) {
@@ -824,6 +832,83 @@ double PairConcrete::eval(const double filter_weight, double *counts)
     int kept = 0;
     for (int k = 0; k < nslot; k++) {
       Link &l = block[k];
+#if CONCRETE_DEM_LANES
+      // slots k and k + 1 together (concrete_lanes.h), when both are intact links of the
+      // paper's law on the elastic path; a slot that leaves the path is done again below,
+      // alone, as is every other slot
+      if (two_at_once && k + 1 < nslot && l.state == FixConcreteLinks::INTACT &&
+          block[k + 1].state == FixConcreteLinks::INTACT) {
+        Link &m = block[k + 1];
+        const int j0 = map_array ? map_array[l.partner] : atom->map(l.partner);
+        const int j1 = map_array ? map_array[m.partner] : atom->map(m.partner);
+        const PairLaw *p0 = j0 >= 0 ? pair_law_row + type[j0] : nullptr;
+        const PairLaw *p1 = j1 >= 0 ? pair_law_row + type[j1] : nullptr;
+        if (p0 && p1 && p0->plain && p1->plain) {
+          const double *x0 = x[j0], *x1 = x[j1], *v0 = v[j0], *v1 = v[j1];
+          Vec3L dx = {lanes(x0[0], x1[0]) - xi.x, lanes(x0[1], x1[1]) - xi.y,
+                      lanes(x0[2], x1[2]) - xi.z};
+          if (fast_image) {
+            dx.x = lane_nearest_image(dx.x, prd_x, inv_x);
+            dx.y = lane_nearest_image(dx.y, prd_y, inv_y);
+            dx.z = lane_nearest_image(dx.z, prd_z, inv_z);
+          }
+          const Vec3L dv = {lanes(v0[0], v1[0]) - vi.x, lanes(v0[1], v1[1]) - vi.y,
+                            lanes(v0[2], v1[2]) - vi.z};
+          const Lanes r2 = dot(dx, dx);
+          const Lanes inv_r2 = 1.0 / r2;
+          const Lanes D = lane_sqrt(r2);
+          const Vec3L n = (D * inv_r2) * dx;
+          const Lanes ri = {radius_i, radius_i}, rj = lanes(radius[j0], radius[j1]);
+          const Lanes rmin = lane_select(ri < rj, ri, rj);
+          const Lanes S = PI * rmin * rmin;
+          const Lanes dvdx = dot(dv, dx);
+          const Vec3L vt = dv - (dvdx * inv_r2) * dx;
+          const Lanes d0 = lanes(l.d0, m.d0);
+          const Lanes Kn = lanes(p0->kn_scale, p1->kn_scale) * S / d0;
+          const Lanes u = D - d0;
+          Lanes edot = {0.0, 0.0}, dif = {1.0, 1.0};
+          if (RATE) {
+            const Lanes edot_f = lanes(l.edot, m.edot);
+            edot = edot_f + filter_weight * (dvdx / r2 - edot_f);
+            dif = lanes(rate.dif(edot[0]), rate.dif(edot[1]));
+          }
+          const Lanes N = Kn * u;
+          const Lanes TS = lanes(p0->T, p1->T) * S * dif;
+          const Lanes Ks = lanes(p0->ratio, p1->ratio) * Kn;
+          const Lanes c = lanes(p0->c, p1->c);
+          const Lanes cohesion = cohesion_rated ? c * dif : c;
+          const Vec3L Fs = {lanes(l.fs[0], m.fs[0]), lanes(l.fs[1], m.fs[1]),
+                            lanes(l.fs[2], m.fs[2])};
+          LaneMask series;
+          const Vec3L trial = rotate_shear(Fs, dx, inv_r2, series) - Ks * (dt_shear * vt);
+          const Lanes cap = cohesion * S - N * lanes(p0->tan_phi_i, p1->tan_phi_i);
+          const int elastic =
+              lane_bits(series & (N < TS) & (cap > 0.0) & (dot(trial, trial) < cap * cap));
+          if (elastic & 1) {
+            const Vec3L fb = trial - N * n;
+            // the slot's force and state, as one link at a time would leave them
+            auto keep_elastic = [&](int slot, int j, int lane_k) {
+              Link &s = block[slot];
+              const Vec3 fbk = lane(fb, lane_k), trialk = lane(trial, lane_k);
+              fi = fi - fbk;
+              f[j][0] += fbk.x;
+              f[j][1] += fbk.y;
+              f[j][2] += fbk.z;
+              in_state[FixConcreteLinks::INTACT]++;
+              s.fs[0] = trialk.x;
+              s.fs[1] = trialk.y;
+              s.fs[2] = trialk.z;
+              if (RATE) s.edot = edot[lane_k];
+              if (kept != slot) links->move_slot(i, slot, kept);
+              kept++;
+            };
+            keep_elastic(k, j0, 0);
+            if (elastic & 2) keep_elastic(++k, j1, 1);
+            continue;
+          }
+        }
+      }
+#endif
       int j = map_array ? map_array[l.partner] : atom->map(l.partner);
       if (j < 0) {
         // a partner beyond the ghost cutoff cannot touch: a broken link stays in the store
@@ -1143,8 +1228,10 @@ void PairConcrete::compute(int eflag, int vflag)
   prd[0] = domain->xprd;
   prd[1] = domain->yprd;
   prd[2] = domain->zprd;
-  for (int k = 0; k < 3; k++)
+  for (int k = 0; k < 3; k++) {
     half_prd[k] = periodicity[k] ? 0.5 * prd[k] : std::numeric_limits<double>::infinity();
+    inv_prd[k] = periodicity[k] ? 1.0 / prd[k] : 0.0;
+  }
 
   // with newton off LAMMPS neither clears nor returns forces on ghost atoms
   if (!newton) {

@@ -131,21 +131,15 @@ class PairConcrete : public Pair {
   void estimate_critical_timestep();
   void set_rate_filter();
   [[noreturn]] void missing_partner(int i, tagint partner);
-  // dx to the nearest periodic image, orthogonal box (half_prd is infinite along a
-  // direction that is not periodic)
-  static inline double nearest_image(double d, double prd, double half_prd)
-  {
-    while (d > half_prd) d -= prd;
-    while (d < -half_prd) d += prd;
-    return d;
-  }
+  // dx to the nearest periodic image, orthogonal box
   inline void minimum_image_orthogonal(ConcreteDEM::Vec3 &dx) const
   {
-    dx.x = nearest_image(dx.x, prd[0], half_prd[0]);
-    dx.y = nearest_image(dx.y, prd[1], half_prd[1]);
-    dx.z = nearest_image(dx.z, prd[2], half_prd[2]);
+    dx.x = ConcreteDEM::nearest_image(dx.x, prd[0], half_prd[0]);
+    dx.y = ConcreteDEM::nearest_image(dx.y, prd[1], half_prd[1]);
+    dx.z = ConcreteDEM::nearest_image(dx.z, prd[2], half_prd[2]);
   }
-  double prd[3], half_prd[3];
+  // inv_prd: 1 / prd along a periodic direction, else 0 (the nearest image of two links)
+  double prd[3], half_prd[3], inv_prd[3];
 };
 
 }    // namespace LAMMPS_NS
