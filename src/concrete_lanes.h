@@ -55,6 +55,10 @@ struct Vec3L {
   Lanes x, y, z;
 };
 
+inline Vec3L operator+(const Vec3L &a, const Vec3L &b)
+{
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
 inline Vec3L operator-(const Vec3L &a, const Vec3L &b)
 {
   return {a.x - b.x, a.y - b.y, a.z - b.z};
@@ -70,6 +74,10 @@ inline Vec3L operator*(double s, const Vec3L &a)
 inline Lanes dot(const Vec3L &a, const Vec3L &b)
 {
   return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+inline Vec3L cross(const Vec3L &a, const Vec3L &b)
+{
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 inline Vec3L lane_select(LaneMask m, const Vec3L &a, const Vec3L &b)
 {

@@ -810,7 +810,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
   bigint in_state[4] = {0, 0, 0, 0};
 #if CONCRETE_DEM_LANES
   // two slots at a time on the elastic path, where the nearest image is arithmetic or none
-  const bool two_at_once = !EVFLAG && !ROTATION && advance && (!periodic || fast_image);
+  const bool two_at_once = !EVFLAG && advance && (!periodic || fast_image);
   const Lanes prd_x = {prd[0], prd[0]}, prd_y = {prd[1], prd[1]}, prd_z = {prd[2], prd[2]};
   const Lanes inv_x = {inv_prd[0], inv_prd[0]}, inv_y = {inv_prd[1], inv_prd[1]},
               inv_z = {inv_prd[2], inv_prd[2]};
@@ -862,7 +862,17 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           const Lanes rmin = lane_select(ri < rj, ri, rj);
           const Lanes S = PI * rmin * rmin;
           const Lanes dvdx = dot(dv, dx);
-          const Vec3L vt = dv - (dvdx * inv_r2) * dx;
+          Vec3L vt = dv - (dvdx * inv_r2) * dx;
+          Lanes la = {0.0, 0.0}, lb = {0.0, 0.0};
+          if (ROTATION) {
+            la = D * radius_i / (ri + rj);
+            lb = D - la;
+            const double *wj0 = omega[j0], *wj1 = omega[j1];
+            const Vec3 wi = {omega[i][0], omega[i][1], omega[i][2]};
+            const Vec3L spin = Vec3L{la * wi.x, la * wi.y, la * wi.z} +
+                lb * Vec3L{lanes(wj0[0], wj1[0]), lanes(wj0[1], wj1[1]), lanes(wj0[2], wj1[2])};
+            vt = vt - cross(spin, n);
+          }
           const Lanes d0 = lanes(l.d0, m.d0);
           const Lanes Kn = lanes(p0->kn_scale, p1->kn_scale) * S / d0;
           const Lanes u = D - d0;
@@ -886,6 +896,8 @@ double PairConcrete::eval(const double filter_weight, double *counts)
               lane_bits(series & (N < TS) & (cap > 0.0) & (dot(trial, trial) < cap * cap));
           if (elastic & 1) {
             const Vec3L fb = trial - N * n;
+            Vec3L t;
+            if (ROTATION) t = cross(n, trial);
             // the slot's force and state, as one link at a time would leave them
             auto keep_elastic = [&](int slot, int j, int lane_k) {
               Link &s = block[slot];
@@ -894,6 +906,13 @@ double PairConcrete::eval(const double filter_weight, double *counts)
               f[j][0] += fbk.x;
               f[j][1] += fbk.y;
               f[j][2] += fbk.z;
+              if (ROTATION) {
+                const Vec3 tk = lane(t, lane_k);
+                ti_sum = ti_sum - la[lane_k] * tk;
+                torque[j][0] -= lb[lane_k] * tk.x;
+                torque[j][1] -= lb[lane_k] * tk.y;
+                torque[j][2] -= lb[lane_k] * tk.z;
+              }
               in_state[FixConcreteLinks::INTACT]++;
               s.fs[0] = trialk.x;
               s.fs[1] = trialk.y;
