@@ -810,7 +810,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
   bigint in_state[4] = {0, 0, 0, 0};
 #if CONCRETE_DEM_LANES
   // two slots at a time on the elastic path, where the nearest image is arithmetic or none
-  const bool two_at_once = !EVFLAG && advance && (!periodic || fast_image);
+  const bool two_at_once = advance && (!periodic || fast_image);
   const Lanes prd_x = {prd[0], prd[0]}, prd_y = {prd[1], prd[1]}, prd_z = {prd[2], prd[2]};
   const Lanes inv_x = {inv_prd[0], inv_prd[0]}, inv_y = {inv_prd[1], inv_prd[1]},
               inv_z = {inv_prd[2], inv_prd[2]};
@@ -913,6 +913,10 @@ double PairConcrete::eval(const double filter_weight, double *counts)
                 torque[j][1] -= lb[lane_k] * tk.y;
                 torque[j][2] -= lb[lane_k] * tk.z;
               }
+              if (EVFLAG)
+                ev_tally_xyz(i, j, nlocal, 1,
+                             0.5 * N[lane_k] * u[lane_k] + shear_energy(trialk, Ks[lane_k]), 0.0,
+                             -fbk.x, -fbk.y, -fbk.z, -dx.x[lane_k], -dx.y[lane_k], -dx.z[lane_k]);
               in_state[FixConcreteLinks::INTACT]++;
               s.fs[0] = trialk.x;
               s.fs[1] = trialk.y;
