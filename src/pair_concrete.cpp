@@ -954,18 +954,28 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         if (periodic) j = domain->closest_image(i, j);
         dx = Vec3{x[j][0], x[j][1], x[j][2]} - xi;
       }
-      const Vec3 dv = Vec3{v[j][0], v[j][1], v[j][2]} - vi;
-      // the shear force and the tangential velocity are projections on dx / |dx|^2, which
-      // do not wait for the square root of D (rotate_shear)
       const double r2 = dot(dx, dx);
-      const double inv_r2 = 1.0 / r2;
       const double D = std::sqrt(r2);
-      const Vec3 n = (D * inv_r2) * dx;
       const std::size_t law = row + type[j];
       const PairLaw &pl = pair_law_row[type[j]];
       const double radius_j = radius[j];
-      const double S = interaction_surface(radius_i, radius_j);
       const double rsum = radius_i + radius_j;
+      // a broken link without shear force whose elements are apart: the contact law below
+      // would give no force and leave the slot as it is, so it is only counted (most slots
+      // of a crushed specimen)
+      if (l.state == FixConcreteLinks::BROKEN && pl.plain && l.fs[0] == 0.0 && l.fs[1] == 0.0 &&
+          l.fs[2] == 0.0 && !(D < contact_reference_distance(rsum, true, l.d0, reclose[law]))) {
+        in_state[FixConcreteLinks::BROKEN]++;
+        if (kept != k) links->move_slot(i, k, kept);
+        kept++;
+        continue;
+      }
+      const Vec3 dv = Vec3{v[j][0], v[j][1], v[j][2]} - vi;
+      // the shear force and the tangential velocity are projections on dx / |dx|^2, which
+      // do not wait for the square root of D (rotate_shear)
+      const double inv_r2 = 1.0 / r2;
+      const Vec3 n = (D * inv_r2) * dx;
+      const double S = interaction_surface(radius_i, radius_j);
       double *xs = nx ? xblock + static_cast<bigint>(k) * nx : nullptr;
       // the stiffness and cap of the shear spring at this step, which the moments scale with;
       // let_go: the pair broke or separated, its moments are released
