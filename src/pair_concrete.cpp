@@ -808,6 +808,30 @@ double PairConcrete::eval(const double filter_weight, double *counts)
   const int *map_array = atom->map_style == Atom::MAP_ARRAY ? atom->get_map_array() : nullptr;
   // slots per state, for the counts of "compute pair concrete"
   bigint in_state[4] = {0, 0, 0, 0};
+  // Pair::ev_tally_xyz with newton on and no Coulomb energy, inlined: its operations in its
+  // order, the global energy summed in a register (f = -fb on the first element, del = -dx)
+  double eng_sum = eng_vdwl;
+  auto tally = [&](int i, int j, double energy, const Vec3 &fb, const Vec3 &dx) {
+    if (eflag_either) {
+      if (eflag_global) eng_sum += energy;
+      if (eflag_atom) {
+        const double half = 0.5 * energy;
+        eatom[i] += half;
+        eatom[j] += half;
+      }
+    }
+    if (vflag_either) {
+      const double fx = -fb.x, fy = -fb.y, fz = -fb.z;
+      const double v[6] = {-dx.x * fx, -dx.y * fy, -dx.z * fz, -dx.x * fy, -dx.x * fz, -dx.y * fz};
+      if (vflag_global)
+        for (int c = 0; c < 6; c++) virial[c] += v[c];
+      if (vflag_atom)
+        for (int c = 0; c < 6; c++) {
+          vatom[i][c] += 0.5 * v[c];
+          vatom[j][c] += 0.5 * v[c];
+        }
+    }
+  };
 #if CONCRETE_DEM_LANES
   // two slots at a time on the elastic path, where the nearest image is arithmetic or none
   const bool two_at_once = advance && (!periodic || fast_image);
@@ -898,6 +922,14 @@ double PairConcrete::eval(const double filter_weight, double *counts)
             const Vec3L fb = trial - N * n;
             Vec3L t;
             if (ROTATION) t = cross(n, trial);
+            // the link's energy, 0.5 N u + shear_energy (concrete_law.h), for the tallies
+            Lanes energy;
+            if (EVFLAG) {
+              const LaneMask stiff = Ks > 0.0;
+              const Lanes Ks_or_1 = lane_select(stiff, Ks, Lanes{1.0, 1.0});
+              energy = 0.5 * N * u +
+                  lane_select(stiff, 0.5 * dot(trial, trial) / Ks_or_1, Lanes{0.0, 0.0});
+            }
             // the slot's force and state, as one link at a time would leave them
             auto keep_elastic = [&](int slot, int j, int lane_k) {
               Link &s = block[slot];
@@ -913,10 +945,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
                 torque[j][1] -= lb[lane_k] * tk.y;
                 torque[j][2] -= lb[lane_k] * tk.z;
               }
-              if (EVFLAG)
-                ev_tally_xyz(i, j, nlocal, 1,
-                             0.5 * N[lane_k] * u[lane_k] + shear_energy(trialk, Ks[lane_k]), 0.0,
-                             -fbk.x, -fbk.y, -fbk.z, -dx.x[lane_k], -dx.y[lane_k], -dx.z[lane_k]);
+              if (EVFLAG) tally(i, j, energy[lane_k], fbk, lane(dx, lane_k));
               in_state[FixConcreteLinks::INTACT]++;
               s.fs[0] = trialk.x;
               s.fs[1] = trialk.y;
@@ -1032,9 +1061,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           if (cap > 0.0 && dot(trial, trial) < cap * cap) {
             const Vec3 fb = trial - N * n;
             apply(fb, trial);
-            if (EVFLAG)
-              ev_tally_xyz(i, j, nlocal, 1, 0.5 * N * u + shear_energy(trial, Ks), 0.0, -fb.x,
-                           -fb.y, -fb.z, -dx.x, -dx.y, -dx.z);
+            if (EVFLAG) tally(i, j, 0.5 * N * u + shear_energy(trial, Ks), fb, dx);
             in_state[FixConcreteLinks::INTACT]++;
             l.fs[0] = trial.x;
             l.fs[1] = trial.y;
@@ -1201,8 +1228,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         }
       }
       // tallied as with newton on: the partner's share returns by reverse communication
-      if (EVFLAG)
-        ev_tally_xyz(i, j, nlocal, 1, energy, 0.0, -fb.x, -fb.y, -fb.z, -dx.x, -dx.y, -dx.z);
+      if (EVFLAG) tally(i, j, energy, fb, dx);
 
       in_state[state]++;
 
@@ -1237,6 +1263,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       torque[i][2] += ti_sum.z;
     }
   }
+  if (EVFLAG) eng_vdwl = eng_sum;
   tally_link_states(counts, in_state);
   return contacts;
 }
