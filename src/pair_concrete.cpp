@@ -1103,7 +1103,9 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           const double u_max_before = st.u_max, strength_before = st.strength;
           const NormalLaw &normal = normal_law[law];
           N = normal.force(u, Kn, TS * dif, st);
-          if (st.softening)
+          // the damage grows only with u_max (or the onset's strength): below it the
+          // difference of the two dissipations is exactly 0
+          if (st.softening && (st.u_max != u_max_before || st.strength != strength_before))
             dissipated_damage = normal.dissipation(st.u_max, Kn, st.strength) -
                 normal.dissipation(u_max_before, Kn, strength_before);
         }
