@@ -18,7 +18,8 @@ namespace ConcreteDEM {
 
 class CellList {
  public:
-  // bins points x[0..n-1] into cubic cells of edge at least `cell` (> 0)
+  // bins points x[0..n-1] into cubic cells of edge at least `cell` (> 0), keeping a copy of
+  // their coordinates sorted by cell, so that a search reads each cell as one block
   void build(const double *const *x, int n, double cell)
   {
     double hi[3];
@@ -39,32 +40,54 @@ class CellList {
       if (total <= 8.0 * n + 64.0) break;
       edge *= 1.5;
     }
-    head.assign(static_cast<size_t>(ncell[0]) * ncell[1] * ncell[2], -1);
-    next.assign(n, -1);
-    for (int i = n - 1; i >= 0; i--) {
+    // a counting sort by cell: start[c] .. start[c + 1] are the sorted slots of cell c
+    start.assign(static_cast<size_t>(ncell[0]) * ncell[1] * ncell[2] + 1, 0);
+    slot.resize(n);
+    for (int i = 0; i < n; i++) {
       const int c = index(cell_of(x[i], 0), cell_of(x[i], 1), cell_of(x[i], 2));
-      next[i] = head[c];
-      head[c] = i;
+      slot[i] = c;
+      start[c + 1]++;
+    }
+    for (size_t c = 1; c < start.size(); c++) start[c] += start[c - 1];
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    order.resize(n);
+    pos.resize(3 * static_cast<size_t>(n));
+    for (int i = 0; i < n; i++) {
+      const int k = fill[slot[i]]++;
+      slot[i] = k;
+      order[k] = i;
+      for (int d = 0; d < 3; d++) pos[3 * static_cast<size_t>(k) + d] = x[i][d];
     }
   }
 
-  // calls f(j) for every point j != i in the 27 cells around point i (a superset of the
-  // points within `cell` of x[i])
-  template <class F> void for_neighbors(const double *const *x, int i, F f) const
+  // calls f(j) for every point j != i within `reach` (at most the cell edge) of point i, and
+  // perhaps for a few beyond it by a round-off: the caller applies its own exact test
+  template <class F> void for_neighbors(int i, double reach, F f) const
   {
-    const int c0 = cell_of(x[i], 0), c1 = cell_of(x[i], 1), c2 = cell_of(x[i], 2);
+    const double *xi = &pos[3 * static_cast<size_t>(slot[i])];
+    const double r2max = reach * reach * (1.0 + 1e-9);
+    const int c0 = cell_of(xi, 0), c1 = cell_of(xi, 1), c2 = cell_of(xi, 2);
+    const int c2lo = std::max(c2 - 1, 0), c2hi = std::min(c2 + 1, ncell[2] - 1);
     for (int a = std::max(c0 - 1, 0); a <= std::min(c0 + 1, ncell[0] - 1); a++)
-      for (int b = std::max(c1 - 1, 0); b <= std::min(c1 + 1, ncell[1] - 1); b++)
-        for (int c = std::max(c2 - 1, 0); c <= std::min(c2 + 1, ncell[2] - 1); c++)
-          for (int j = head[index(a, b, c)]; j >= 0; j = next[j])
-            if (j != i) f(j);
+      for (int b = std::max(c1 - 1, 0); b <= std::min(c1 + 1, ncell[1] - 1); b++) {
+        // the cells c2 - 1 .. c2 + 1 of a row are one block of slots
+        const int end = start[index(a, b, c2hi) + 1];
+        for (int k = start[index(a, b, c2lo)]; k < end; k++) {
+          const double *p = &pos[3 * static_cast<size_t>(k)];
+          const double dx = p[0] - xi[0], dy = p[1] - xi[1], dz = p[2] - xi[2];
+          if (dx * dx + dy * dy + dz * dz > r2max) continue;
+          const int j = order[k];
+          if (j != i) f(j);
+        }
+      }
   }
 
  private:
   double lo[3] = {0.0, 0.0, 0.0};
   double edge = 1.0;
   int ncell[3] = {1, 1, 1};
-  std::vector<int> head, next;
+  std::vector<int> start, slot, order;    // slot[i]: where point i is in order and pos
+  std::vector<double> pos;                // the coordinates in the sorted order
 
   int cell_of(const double *p, int d) const
   {

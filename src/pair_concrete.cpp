@@ -682,7 +682,7 @@ void PairConcrete::create_links_if_requested()
   CellList cells;
   cells.build(x, nall, gamma * 2.0 * maxrad);
   for (int i = 0; i < nlocal; i++) {
-    cells.for_neighbors(x, i, [&](int j) {
+    cells.for_neighbors(i, gamma * (radius[i] + maxrad), [&](int j) {
       if (tag[j] <= tag[i]) return;
       const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
       const double D = sqrt(dx * dx + dy * dy + dz * dz);
@@ -744,7 +744,7 @@ void PairConcrete::find_contact_candidates()
   candidates.clear();
   for (int i = 0; i < nlocal; i++) {
     const Link *block = links->links_of(i);
-    cells.for_neighbors(x, i, [&](int j) {
+    cells.for_neighbors(i, radius[i] + maxrad + skin, [&](int j) {
       if (tag[j] <= tag[i]) return;
       const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
       const double reach = radius[i] + radius[j] + skin;

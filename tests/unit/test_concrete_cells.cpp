@@ -57,12 +57,25 @@ TEST(CellList, FindsTheBruteForcePairsOfDenseAndSparseSets)
     cells.build(x.data(), n, cut);
     std::set<std::pair<int, int>> found;
     for (int i = 0; i < n; i++)
-      cells.for_neighbors(x.data(), i, [&](int j) {
+      cells.for_neighbors(i, cut, [&](int j) {
         ASSERT_NE(i, j);
         double r2 = 0.0;
         for (int d = 0; d < 3; d++) r2 += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
         if (r2 < cut * cut) found.insert({std::min(i, j), std::max(i, j)});
       });
     EXPECT_EQ(found, expected);
+    // a reach shorter than the cells: the pairs within it, from the same cells
+    const auto expected_half = brute_force(x, 0.5 * cut);
+    ASSERT_GT(expected_half.size(), 20u);
+    found.clear();
+    for (int i = 0; i < n; i++)
+      cells.for_neighbors(i, 0.5 * cut, [&](int j) {
+        double r2 = 0.0;
+        for (int d = 0; d < 3; d++) r2 += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
+        // the filter passes no pair farther than the reach by more than a round-off
+        EXPECT_LT(r2, 0.25 * cut * cut * (1.0 + 1e-8));
+        if (r2 < 0.25 * cut * cut) found.insert({std::min(i, j), std::max(i, j)});
+      });
+    EXPECT_EQ(found, expected_half);
   }
 }
