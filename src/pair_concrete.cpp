@@ -59,6 +59,14 @@ static constexpr double LINKS_PER_ELEMENT_TOLERANCE = 0.05;
 
 using Link = FixConcreteLinks::Link;
 
+// the link loop's lambdas that run per slot, inlined also where the compiler's estimate would
+// call them (the tallies and the two-slot path's stores: 7 % of an SHPB run)
+#if defined(__GNUC__)
+#define CDEM_INLINE_LAMBDA __attribute__((always_inline))
+#else
+#define CDEM_INLINE_LAMBDA
+#endif
+
 namespace {
 // a per-atom array of 3-vectors (atom->x, v, f, ...) read as the contiguous block it is
 struct Rows3 {
@@ -811,7 +819,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
   // Pair::ev_tally_xyz with newton on and no Coulomb energy, inlined: its operations in its
   // order, the global energy summed in a register (f = -fb on the first element, del = -dx)
   double eng_sum = eng_vdwl;
-  auto tally = [&](int i, int j, double energy, const Vec3 &fb, const Vec3 &dx) {
+  auto tally = [&](int i, int j, double energy, const Vec3 &fb, const Vec3 &dx) CDEM_INLINE_LAMBDA {
     if (eflag_either) {
       if (eflag_global) eng_sum += energy;
       if (eflag_atom) {
@@ -931,7 +939,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
                   lane_select(stiff, 0.5 * dot(trial, trial) / Ks_or_1, Lanes{0.0, 0.0});
             }
             // the slot's force and state, as one link at a time would leave them
-            auto keep_elastic = [&](int slot, int j, int lane_k) {
+            auto keep_elastic = [&](int slot, int j, int lane_k) CDEM_INLINE_LAMBDA {
               Link &s = block[slot];
               const Vec3 fbk = lane(fb, lane_k), trialk = lane(trial, lane_k);
               fi = fi - fbk;
