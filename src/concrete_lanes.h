@@ -5,7 +5,7 @@
    each double below holds one link in each of its two lanes, so that one SSE2 instruction
    does the work of two. Lane by lane these are the same IEEE operations, in the same order,
    as the scalar functions of concrete_law.h, so that both give the same bits (tested in
-   tests/unit/test_concrete_law.cpp).
+   tests/unit/test_concrete_lanes.cpp).
 
    Plain C++17 with GCC's vector extensions (GCC and Clang) and SSE2's square root and
    rounding; CONCRETE_DEM_LANES is 0 elsewhere, and the loop then takes one link at a time.
