@@ -51,33 +51,22 @@ inline int lane_bits(LaneMask m)
   return _mm_movemask_pd(reinterpret_cast<__m128d>(m));
 }
 
-struct Vec3L {
-  Lanes x, y, z;
-};
+// two links' 3-vectors: the operators of Vec3T (concrete_law.h), and a double times one
+using Vec3L = Vec3T<Lanes>;
 
-inline Vec3L operator+(const Vec3L &a, const Vec3L &b)
-{
-  return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-inline Vec3L operator-(const Vec3L &a, const Vec3L &b)
-{
-  return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-inline Vec3L operator*(Lanes s, const Vec3L &a)
-{
-  return {s * a.x, s * a.y, s * a.z};
-}
 inline Vec3L operator*(double s, const Vec3L &a)
 {
   return {s * a.x, s * a.y, s * a.z};
 }
-inline Lanes dot(const Vec3L &a, const Vec3L &b)
+// a 3-vector in both lanes
+inline Vec3L broadcast(const Vec3 &a)
 {
-  return a.x * b.x + a.y * b.y + a.z * b.z;
+  return {Lanes{a.x, a.x}, Lanes{a.y, a.y}, Lanes{a.z, a.z}};
 }
-inline Vec3L cross(const Vec3L &a, const Vec3L &b)
+// the 3-vectors a and b of two links as the lanes of one
+inline Vec3L gather(const double *a, const double *b)
 {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+  return {lanes(a[0], b[0]), lanes(a[1], b[1]), lanes(a[2], b[2])};
 }
 inline Vec3L lane_select(LaneMask m, const Vec3L &a, const Vec3L &b)
 {

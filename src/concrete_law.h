@@ -15,27 +15,30 @@
 
 namespace ConcreteDEM {
 
-struct Vec3 {
-  double x, y, z;
+// a 3-vector of doubles (Vec3), or of two links' doubles at once (Vec3L, concrete_lanes.h):
+// the same operations serve both
+template <class T> struct Vec3T {
+  T x, y, z;
 };
+using Vec3 = Vec3T<double>;
 
-constexpr Vec3 operator+(const Vec3 &a, const Vec3 &b)
+template <class T> constexpr Vec3T<T> operator+(const Vec3T<T> &a, const Vec3T<T> &b)
 {
   return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
-constexpr Vec3 operator-(const Vec3 &a, const Vec3 &b)
+template <class T> constexpr Vec3T<T> operator-(const Vec3T<T> &a, const Vec3T<T> &b)
 {
   return {a.x - b.x, a.y - b.y, a.z - b.z};
 }
-constexpr Vec3 operator*(double s, const Vec3 &a)
+template <class T> constexpr Vec3T<T> operator*(T s, const Vec3T<T> &a)
 {
   return {s * a.x, s * a.y, s * a.z};
 }
-constexpr double dot(const Vec3 &a, const Vec3 &b)
+template <class T> constexpr T dot(const Vec3T<T> &a, const Vec3T<T> &b)
 {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
-constexpr Vec3 cross(const Vec3 &a, const Vec3 &b)
+template <class T> constexpr Vec3T<T> cross(const Vec3T<T> &a, const Vec3T<T> &b)
 {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }

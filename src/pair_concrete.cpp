@@ -62,9 +62,9 @@ using Link = FixConcreteLinks::Link;
 // the link loop's lambdas that run per slot, inlined also where the compiler's estimate would
 // call them (the tallies and the two-slot path's stores: 7 % of an SHPB run)
 #if defined(__GNUC__)
-#define CDEM_INLINE_LAMBDA __attribute__((always_inline))
+#define CDEM_INLINE __attribute__((always_inline))
 #else
-#define CDEM_INLINE_LAMBDA
+#define CDEM_INLINE
 #endif
 
 namespace {
@@ -819,7 +819,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
   // Pair::ev_tally_xyz with newton on and no Coulomb energy, inlined: its operations in its
   // order, the global energy summed in a register (f = -fb on the first element, del = -dx)
   double eng_sum = eng_vdwl;
-  auto tally = [&](int i, int j, double energy, const Vec3 &fb, const Vec3 &dx) CDEM_INLINE_LAMBDA {
+  auto tally = [&](int i, int j, double energy, const Vec3 &fb, const Vec3 &dx) CDEM_INLINE {
     if (eflag_either) {
       if (eflag_global) eng_sum += energy;
       if (eflag_atom) {
@@ -861,6 +861,20 @@ double PairConcrete::eval(const double filter_weight, double *counts)
     const PairLaw *pair_law_row = pair_law.data() + row;
     // the force and torque on i, summed over its slots
     Vec3 fi = {0.0, 0.0, 0.0}, ti_sum = {0.0, 0.0, 0.0};
+    // force on b: fb (-N n + Fs); on a the opposite; and with rotations the torques of Fs,
+    // t = n x Fs, about the centres at the lever arms la and lb
+    auto push_force = [&](int j, const Vec3 &fb, const Vec3 &t, double la, double lb) CDEM_INLINE {
+      fi = fi - fb;
+      f[j][0] += fb.x;
+      f[j][1] += fb.y;
+      f[j][2] += fb.z;
+      if (ROTATION) {
+        ti_sum = ti_sum - la * t;
+        torque[j][0] -= lb * t.x;
+        torque[j][1] -= lb * t.y;
+        torque[j][2] -= lb * t.z;
+      }
+    };
     int kept = 0;
     for (int k = 0; k < nslot; k++) {
       Link &l = block[k];
@@ -876,16 +890,13 @@ double PairConcrete::eval(const double filter_weight, double *counts)
         const PairLaw *p0 = j0 >= 0 ? pair_law_row + type[j0] : nullptr;
         const PairLaw *p1 = j1 >= 0 ? pair_law_row + type[j1] : nullptr;
         if (p0 && p1 && p0->plain && p1->plain) {
-          const double *x0 = x[j0], *x1 = x[j1], *v0 = v[j0], *v1 = v[j1];
-          Vec3L dx = {lanes(x0[0], x1[0]) - xi.x, lanes(x0[1], x1[1]) - xi.y,
-                      lanes(x0[2], x1[2]) - xi.z};
+          Vec3L dx = gather(x[j0], x[j1]) - broadcast(xi);
           if (fast_image) {
             dx.x = lane_nearest_image(dx.x, prd_x, inv_x);
             dx.y = lane_nearest_image(dx.y, prd_y, inv_y);
             dx.z = lane_nearest_image(dx.z, prd_z, inv_z);
           }
-          const Vec3L dv = {lanes(v0[0], v1[0]) - vi.x, lanes(v0[1], v1[1]) - vi.y,
-                            lanes(v0[2], v1[2]) - vi.z};
+          const Vec3L dv = gather(v[j0], v[j1]) - broadcast(vi);
           const Lanes r2 = dot(dx, dx);
           const Lanes inv_r2 = 1.0 / r2;
           const Lanes D = lane_sqrt(r2);
@@ -899,10 +910,8 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           if (ROTATION) {
             la = D * radius_i / (ri + rj);
             lb = D - la;
-            const double *wj0 = omega[j0], *wj1 = omega[j1];
             const Vec3 wi = {omega[i][0], omega[i][1], omega[i][2]};
-            const Vec3L spin = Vec3L{la * wi.x, la * wi.y, la * wi.z} +
-                lb * Vec3L{lanes(wj0[0], wj1[0]), lanes(wj0[1], wj1[1]), lanes(wj0[2], wj1[2])};
+            const Vec3L spin = la * broadcast(wi) + lb * gather(omega[j0], omega[j1]);
             vt = vt - cross(spin, n);
           }
           const Lanes d0 = lanes(l.d0, m.d0);
@@ -919,8 +928,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           const Lanes Ks = lanes(p0->ratio, p1->ratio) * Kn;
           const Lanes c = lanes(p0->c, p1->c);
           const Lanes cohesion = cohesion_rated ? c * dif : c;
-          const Vec3L Fs = {lanes(l.fs[0], m.fs[0]), lanes(l.fs[1], m.fs[1]),
-                            lanes(l.fs[2], m.fs[2])};
+          const Vec3L Fs = gather(l.fs, m.fs);
           LaneMask series;
           const Vec3L trial = rotate_shear(Fs, dx, inv_r2, series) - Ks * (dt_shear * vt);
           const Lanes cap = cohesion * S - N * lanes(p0->tan_phi_i, p1->tan_phi_i);
@@ -939,20 +947,11 @@ double PairConcrete::eval(const double filter_weight, double *counts)
                   lane_select(stiff, 0.5 * dot(trial, trial) / Ks_or_1, Lanes{0.0, 0.0});
             }
             // the slot's force and state, as one link at a time would leave them
-            auto keep_elastic = [&](int slot, int j, int lane_k) CDEM_INLINE_LAMBDA {
+            auto keep_elastic = [&](int slot, int j, int lane_k) CDEM_INLINE {
               Link &s = block[slot];
               const Vec3 fbk = lane(fb, lane_k), trialk = lane(trial, lane_k);
-              fi = fi - fbk;
-              f[j][0] += fbk.x;
-              f[j][1] += fbk.y;
-              f[j][2] += fbk.z;
-              if (ROTATION) {
-                const Vec3 tk = lane(t, lane_k);
-                ti_sum = ti_sum - la[lane_k] * tk;
-                torque[j][0] -= lb[lane_k] * tk.x;
-                torque[j][1] -= lb[lane_k] * tk.y;
-                torque[j][2] -= lb[lane_k] * tk.z;
-              }
+              push_force(j, fbk, ROTATION ? lane(t, lane_k) : Vec3{0.0, 0.0, 0.0}, la[lane_k],
+                         lb[lane_k]);
               if (EVFLAG) tally(i, j, energy[lane_k], fbk, lane(dx, lane_k));
               in_state[FixConcreteLinks::INTACT]++;
               s.fs[0] = trialk.x;
@@ -1034,19 +1033,9 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       Vec3 Fs = {l.fs[0], l.fs[1], l.fs[2]};
       int state = l.state;
 
-      // force on b: -N n + Fs; on a the opposite; and the torques of Fs about the centres
+      // the force fb on b and its opposite on a, with the torques of the shear force
       auto apply = [&](const Vec3 &fb, const Vec3 &shear) {
-        fi = fi - fb;
-        f[j][0] += fb.x;
-        f[j][1] += fb.y;
-        f[j][2] += fb.z;
-        if (ROTATION) {
-          const Vec3 t = cross(n, shear);
-          ti_sum = ti_sum - la * t;
-          torque[j][0] -= lb * t.x;
-          torque[j][1] -= lb * t.y;
-          torque[j][2] -= lb * t.z;
-        }
+        push_force(j, fb, ROTATION ? cross(n, shear) : Vec3{0.0, 0.0, 0.0}, la, lb);
       };
 
       // the elastic path of an intact link under the paper's shear cap, strictly below its
