@@ -96,6 +96,73 @@ def test_broken_links_against_time_and_steps(tmp_path):
     assert h["time_unit"] == "step"
 
 
+# a deck with a set-up run 0 (its own thermo columns, time step 1e-9 s) before the loaded runs
+# (time step 5e-8 s, then 1e-7 s): log.lammps as LAMMPS writes it, the commands echoed
+SETUP_LOG = """LAMMPS (4 Feb 2025)
+units           si
+thermo_style    custom step c_rmax c_links[1] c_links[6]
+timestep        1.0e-9
+run             0 post no
+   Step          c_rmax       c_links[1]     c_links[6]
+         0          0.001          100          2e-07
+Loop time of 1e-05 on 1 procs for 0 steps with 8 atoms
+
+variable        dt equal 0.25*c_links[6]
+timestep        ${dt}
+timestep        5e-08
+thermo_style    custom step v_strain c_links[3]
+run             20
+   Step        v_strain       c_links[3]
+         0              0              0
+        10          1e-05              0
+        20          2e-05             10
+Loop time of 0.1 on 1 procs for 20 steps with 8 atoms
+
+timestep        1e-07
+run             10
+   Step        v_strain       c_links[3]
+        20          2e-05             10
+        30          3e-05             40
+Loop time of 0.1 on 1 procs for 10 steps with 8 atoms
+"""
+
+
+def test_links_of_one_block_and_created_links_of_a_set_up_block(tmp_path):
+    """c_links[1] only in the set-up run's block, c_links[3] in the loaded runs': the broken
+    fraction uses the created links of the set-up block, and the sources name the blocks; the
+    times are each run's steps times its own time step."""
+    (tmp_path / "log.lammps").write_text(SETUP_LOG)
+    h = link_history(tmp_path / "log.lammps", initial="c_links[1]")
+    np.testing.assert_array_equal(h["broken"], [0, 0, 10, 40])
+    np.testing.assert_array_equal(h["created"], [100, 100, 100, 100])
+    np.testing.assert_allclose(h["fraction"], [0, 0, 0.1, 0.4])
+    assert h["sources"]["c_links[1]"] == "thermo block 1 (step 0)"
+    assert h["sources"]["c_links[3]"] == ("thermo block 2 (steps 0 to 20), "
+                                          "thermo block 3 (steps 20 to 30)")
+    assert h["time_unit"] == "s"
+    np.testing.assert_allclose(h["time"], [0, 5e-7, 1e-6, 2e-6], rtol=1e-12)
+    assert "5e-08, 1e-07 s" in h["time_source"]
+
+
+def test_a_column_in_no_block_with_the_others_names_the_blocks(tmp_path):
+    (tmp_path / "log.lammps").write_text(SETUP_LOG)
+    with pytest.raises(ValueError) as error:
+        read_series(tmp_path / "log.lammps", ["c_links[3]", "c_links[6]"])
+    text = str(error.value)
+    assert "'c_links[3]' in thermo block 2 (steps 0 to 20), thermo block 3" in text
+    assert "'c_links[6]' in thermo block 1 (step 0)" in text
+
+
+def test_cdem_links_reads_a_log_with_a_set_up_run(tmp_path, capsys):
+    from concretedem import cli
+    (tmp_path / "log.lammps").write_text(SETUP_LOG)
+    assert cli.main(["links", str(tmp_path / "log.lammps"), "--initial", "c_links[1]",
+                     "-o", str(tmp_path / "links.png")]) == 0
+    text = capsys.readouterr().out
+    assert "c_links[1] from thermo block 1 (step 0)" in text
+    assert "40 broken links at the end (40 % of the created links)" in text
+
+
 def test_damage_linear_in_z_gives_that_profile():
     # a column of elements at the centres of 10 slices of height 1 (and two per slice, 0.25
     # either side), damage = z / 10: the slice mean is the damage at the slice centre

@@ -172,17 +172,67 @@ def test_cdem_vtk_takes_the_time_step_of_the_run_from_its_info_file(tmp_path):
                                [0.0, 100 * 4.705e-8], rtol=1e-12)
 
 
-def test_cdem_vtk_takes_the_time_step_from_the_log_beside_the_dump(tmp_path):
+def screen_log(*runs):
+    """The screen output of LAMMPS for runs (timestep, first step, steps): the setup lines
+    with the time step, a thermo block, the loop line."""
+    text = "LAMMPS (4 Feb 2025)\n"
+    for dt, first, steps in runs:
+        text += (f"Setting up Verlet run ...\n  Unit style    : si\n  Current step  : {first}\n"
+                 f"  Time step     : {dt:g}\n   Step          Temp\n")
+        text += "".join(f"{s:10d}   0\n" for s in sorted({first, first + steps}))
+        text += f"Loop time of 0.5 on 1 procs for {steps} steps with 2 atoms\n\n"
+    return text
+
+
+def log_file(*runs):
+    """log.lammps for the same runs: no setup lines, the deck's commands echoed, `timestep
+    ${dt}` followed by its substituted line."""
+    text = "LAMMPS (4 Feb 2025)\nunits si\n"
+    for dt, first, steps in runs:
+        text += f"variable dt equal {dt:g}\ntimestep ${{dt}}\ntimestep {dt:g}\nrun {steps}\n"
+        text += "Per MPI rank memory allocation (min/avg/max) = 5 | 5 | 5 Mbytes\n"
+        text += "   Step          Temp\n"
+        text += "".join(f"{s:10d}   0\n" for s in sorted({first, first + steps}))
+        text += f"Loop time of 0.5 on 1 procs for {steps} steps with 2 atoms\n\n"
+    return text
+
+
+# the how-to's deck: a set-up run 0 at 1e-9 s, then the loaded run at 6.10703e-08 s
+SETUP_THEN_LOADED = ((1e-9, 0, 0), (6.10703e-8, 0, 500))
+
+
+@pytest.mark.parametrize("write", [screen_log, log_file])
+def test_cdem_vtk_takes_the_time_step_of_the_run_that_holds_the_dump(tmp_path, write):
+    """log.lammps and the screen output of a deck with a set-up run 0 at another time step:
+    the time step of the run whose steps hold the dump's, named in the output."""
     (tmp_path / "atoms.dump").write_text(TWO)
-    (tmp_path / "log.lammps").write_text(
-        "Setting up Verlet run ...\n  Unit style    : si\n  Current step  : 0\n"
-        "  Time step     : 5e-08\n")
+    (tmp_path / "log.lammps").write_text(write(*SETUP_THEN_LOADED))
     r = _cdem_vtk(tmp_path, "atoms.dump")
     assert r.returncode == 0, r.stderr
-    np.testing.assert_allclose(_times(tmp_path / "atoms.pvd"), [0.0, 100 * 5e-8], rtol=1e-12)
+    assert "time step 6.10703e-08 s from" in r.stdout
+    assert "thermo block 2 (steps 0 to 500)" in r.stdout
+    np.testing.assert_allclose(_times(tmp_path / "atoms.pvd"), [0.0, 100 * 6.10703e-8],
+                               rtol=1e-12)
     # a typed --timestep still wins (a dump whose log is elsewhere)
     r = _cdem_vtk(tmp_path, "atoms.dump", "--timestep", "1e-7", "-o", "typed.pvd")
     np.testing.assert_allclose(_times(tmp_path / "typed.pvd"), [0.0, 100 * 1e-7], rtol=1e-12)
+
+
+def test_run_timestep_of_a_dump_in_one_of_several_runs(tmp_path):
+    """Runs at 5e-8 (steps 0-200) and 1e-7 (200-400): a dump of steps 250-300 is the second
+    run's; one outside every run takes the last run's and says so; one across both stops."""
+    from concretedem.lammpsio import log_timestep
+    (tmp_path / "log.lammps").write_text(log_file((5e-8, 0, 200), (1e-7, 200, 200)))
+    log = tmp_path / "log.lammps"
+    dt, source = log_timestep(log, [250, 300])
+    assert dt == 1e-7 and "thermo block 2 (steps 200 to 400)" in source
+    dt, source = log_timestep(log, [0, 100])
+    assert dt == 5e-8 and "thermo block 1" in source
+    dt, source = log_timestep(log, [900])
+    assert dt == 1e-7 and "the last run with steps" in source
+    with pytest.raises(ValueError, match=r"steps 100 to 300 span runs with different time "
+                                         r"steps .*give --timestep"):
+        log_timestep(log, [100, 300])
 
 
 def test_cdem_vtk_without_a_record_of_the_run_writes_steps_and_says_so(tmp_path):
@@ -193,8 +243,8 @@ def test_cdem_vtk_without_a_record_of_the_run_writes_steps_and_says_so(tmp_path)
     assert _times(tmp_path / "atoms.pvd") == [0.0, 100.0]
 
 
-def test_a_log_with_two_time_steps_asks_for_one(tmp_path):
+def test_a_dump_across_runs_of_two_time_steps_asks_for_one(tmp_path):
     (tmp_path / "atoms.dump").write_text(TWO)
-    (tmp_path / "log.lammps").write_text("  Time step     : 5e-08\n  Time step     : 1e-07\n")
+    (tmp_path / "log.lammps").write_text(screen_log((5e-8, 0, 50), (1e-7, 50, 50)))
     r = _cdem_vtk(tmp_path, "atoms.dump")
     assert r.returncode == 2 and "give --timestep" in r.stderr

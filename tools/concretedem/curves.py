@@ -5,7 +5,8 @@ time. Values in the files are SI (units si); the functions scale them to the uni
 import numpy as np
 
 from .errors import InputError
-from .lammpsio import is_ave_time_file, read_ave_time, read_series, read_thermo
+from .lammpsio import (is_ave_time_file, read_ave_time, read_log, read_series,
+                       read_thermo, run_times, thermo_series)
 
 # name -> (factor from the file's unit, axis label suffix)
 STRESS_UNITS = {"Pa": (1.0, "Pa"), "kPa": (1e-3, "kPa"), "MPa": (1e-6, "MPa"),
@@ -35,13 +36,18 @@ def link_history(path, broken="c_links[3]", time=None, timestep=None, initial=No
     """Broken links against time from a thermo log (or fix ave/time file).
 
     time: a column of times in s (e.g. "Time"); if None, "Time" when the file has it, else
-    the step column ("Step" or "TimeStep") times `timestep` (s), else steps (the returned
-    unit is then "step"). initial: a column of created links (e.g. c_links[1]) to also give
-    the broken fraction. Returns a dict with "time", "time_unit" ("s" or "step"), "broken"
-    and, with initial, "created" and "fraction".
+    the step column ("Step" or "TimeStep") times `timestep` (s), else, in a log, the steps of
+    each run times that run's own time step (read_log), else steps (the returned unit is then
+    "step"). initial: a column of created links (e.g. c_links[1]) to also give the broken
+    fraction; it may be in an earlier thermo block than the broken links (a set-up run's),
+    whose last value holds (thermo_series' held columns). Returns a dict with "time",
+    "time_unit" ("s" or "step"), "time_source" (how the times were found), "broken",
+    "sources" (column -> the thermo blocks it was read from) and, with initial, "created" and
+    "fraction".
     """
+    log = not is_ave_time_file(path)
     if time is None:
-        if is_ave_time_file(path):
+        if not log:
             names = list(read_ave_time(path))
         else:
             names = {n for run in read_thermo(path) if broken in run for n in run}
@@ -51,16 +57,25 @@ def link_history(path, broken="c_links[3]", time=None, timestep=None, initial=No
             time = next((s for s in ("Step", "TimeStep") if s in names), None)
             if time is None:
                 raise InputError(f"{path}: no Time or Step column beside {broken!r}")
-    wanted = [time, broken] + ([initial] if initial else [])
-    table = read_series(path, wanted)
+    table, sources = thermo_series(path, [time, broken], [initial] if initial else [])
     t = table[time]
-    unit = "s"
+    unit, how = "s", f"the column {time}"
     if time in ("Step", "TimeStep"):
-        if timestep is None:
-            unit = "step"
+        if timestep is not None:
+            t, how = t * timestep, f"steps x {timestep:g} s"
         else:
-            t = t * timestep
-    result = {"time": t, "time_unit": unit, "broken": table[broken]}
+            runs = read_log(path) if log else []
+            seconds = run_times(runs, table["block"], t) if log else None
+            if seconds is None:
+                unit, how = "step", "steps (no time step in the file)"
+            else:
+                t = seconds
+                dts = sorted({r["timestep"] for r in runs
+                              if r["block"] in set(table["block"].astype(int))})
+                how = ("steps x the time step of each run, "
+                       + ", ".join(f"{dt:g}" for dt in dts) + " s")
+    result = {"time": t, "time_unit": unit, "time_source": how, "broken": table[broken],
+              "sources": sources}
     if initial:
         created = table[initial]
         result["created"] = created

@@ -4,7 +4,10 @@ As Fig. 12, 13 of the paper, from the columns of compute pair concrete (c_ID[1] 
 [2] intact, [3] broken, [4] softening).
 
 The time axis is the Time column when the log has one (thermo keyword time), else Step times
---timestep, else steps. With --initial the broken fraction is printed and drawn too.
+--timestep, else the steps of each run times that run's own time step (the log's `timestep`
+commands), else steps. With --initial the broken fraction is printed and drawn too; the
+created links may be in another run's thermo block than the broken ones (a set-up `run 0`):
+each column is read from the block that has it, and the output names the blocks.
 
     cdem links log.lammps -o links.png
     cdem links log.lammps --broken c_links[3] --initial c_links[1] --timestep 5e-8
@@ -37,6 +40,9 @@ def register(subparsers):
 
 def run(args):
     h = link_history(args.log, args.broken, args.time, args.timestep, args.initial)
+    for name in [args.broken] + ([args.initial] if args.initial else []):
+        print(f"{args.log}: {name} from {h['sources'][name]}")
+    print(f"{args.log}: times from {h['time_source']}")
     soft = None
     if args.softening:
         soft = read_series(args.log, [args.softening])[args.softening]

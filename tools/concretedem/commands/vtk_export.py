@@ -12,8 +12,10 @@ data. The .vtu files are ASCII VTK XML, written without the vtk package.
 
 The series' times are in seconds: the time step is the run's own, read from the .info file of
 the laboratory decks (PREFIX.info beside PREFIX.atoms.dump) or from the run's log (PREFIX.log,
-or log.lammps beside the dump), where LAMMPS prints it at each run's setup. --timestep gives it
-for a dump without either; without any, the times are step numbers.
+or log.lammps beside the dump; the log file or the screen output): the time step of the run
+whose steps hold the dump's (a set-up `run 0` with another time step before it does not
+count), else of the last run with steps; the output says which. --timestep gives it for a
+dump without either; without any, the times are step numbers.
 """
 
 from pathlib import Path
@@ -109,9 +111,14 @@ def run(args):
     timestep = args.timestep
     if timestep is None:
         timestep, source = run_timestep(args.dump)
-        print(f"time step {timestep:g} s from {source}" if source is not None
-              else f"{args.dump}: no .info or log of its run beside it: times are step numbers "
-                   f"(give --timestep for seconds)")
+        if timestep is not None:
+            print(f"time step {timestep:g} s from {source}")
+        elif source is not None:
+            print(f"{source}: no time step in the log: times are step numbers (give "
+                  f"--timestep for seconds)")
+        else:
+            print(f"{args.dump}: no .info or log of its run beside it: times are step numbers "
+                  f"(give --timestep for seconds)")
     files = export(args.dump, output, args.links, args.link_attributes, args.damage, timestep)
     pvds = [f for f in files if str(f).endswith(".pvd")]
     print(f"wrote {' and '.join(map(str, pvds))} ({len(files) - len(pvds)} .vtu files in "
