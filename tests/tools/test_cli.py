@@ -129,6 +129,11 @@ def test_profile_of_damage_linear_in_z(tmp_path):
     np.testing.assert_array_equal(table[:, 3], [8] * 5)
     np.testing.assert_allclose(table[:, 4], [0.1, 0.3, 0.5, 0.7, 0.9], rtol=1e-12)
     np.testing.assert_array_equal(table[:, 5], [0, 0, 0, 1, 1])
+    # lengths in mm, rounded to 0.1 µm: the slices of 1.8 mm from 0.5 mm
+    assert (tmp_path / "profile.csv").read_text().splitlines()[1].startswith(
+        "lo (mm),hi (mm),centre (mm),")
+    np.testing.assert_allclose(table[:, 0], 0.5 + 1.8 * np.arange(5), atol=1e-4)
+    assert "in the slice z = 7.7 to 9.5 mm" in r.stdout
     assert png_size(tmp_path / "profile.png")[2] == round(300 / 0.0254)
 
 

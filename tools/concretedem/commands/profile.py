@@ -2,7 +2,8 @@
 
 The elements of a dump snapshot are sorted into equal slices by their centre; per slice: the
 number of elements, their mean damage (compute damage/atom: broken / initial links) and the
-fraction of them with damage >= --broken-at.
+fraction of them with damage >= --broken-at. Positions in the table and the output are in mm
+(as in every subcommand's output); --range is in m, the dump's unit.
 
     cdem profile atoms.dump --axis z --slices 24 -o profile.png --csv profile.csv
     cdem profile atoms.dump --positions initial      (slices of the elements' first positions)
@@ -64,15 +65,16 @@ def run(args):
     with open(args.csv, "w") as fh:
         fh.write(f"# damage profile along {args.axis} of {args.dump}, step {frame['timestep']}, "
                  f"column {name}, broken at damage >= {args.broken_at}\n")
-        fh.write("lo (m),hi (m),centre (m),elements,mean damage,broken fraction\n")
+        fh.write("lo (mm),hi (mm),centre (mm),elements,mean damage,broken fraction\n")
         for row in zip(prof["lo"], prof["hi"], prof["centre"], prof["count"],
                        prof["mean_damage"], prof["broken_fraction"]):
-            fh.write(f"{row[0]!r},{row[1]!r},{row[2]!r},{int(row[3])},{row[4]!r},{row[5]!r}\n")
+            fh.write(f"{1e3 * row[0]:.4f},{1e3 * row[1]:.4f},{1e3 * row[2]:.4f},{int(row[3])},"
+                     f"{row[4]:.6g},{row[5]:.6g}\n")
     print(f"wrote {args.csv}")
     peak = int(np.nanargmax(prof["mean_damage"])) if np.any(prof["count"]) else None
     if peak is not None:
         print(f"largest mean damage {prof['mean_damage'][peak]:.4g} in the slice "
-              f"{args.axis} = {prof['lo'][peak]:.6g} to {prof['hi'][peak]:.6g} m")
+              f"{args.axis} = {1e3 * prof['lo'][peak]:.4g} to {1e3 * prof['hi'][peak]:.4g} mm")
 
     plt = figures.pyplot()
     fig, ax = plt.subplots(figsize=(6, 4.2))
