@@ -209,12 +209,12 @@ def test_cdem_shpb_writes_the_table_and_the_figures(run_dir):
     assert float(row["plateau strain rate (1/s)"]) == pytest.approx(expected_rate, rel=2e-3)
     ceb = shpb_lab.ceb_compression_dif(expected_rate, FC_MEASURED)
     assert float(row["CEB DIF at the plateau rate"]) == pytest.approx(ceb, abs=2e-3)
-    assert float(row["R at peak"]) == pytest.approx((1 - D) / (1 + D), abs=1e-3)
+    assert float(row["force ratio R at peak"]) == pytest.approx((1 - D) / (1 + D), abs=1e-3)
     assert float(row["striker V0 (m/s)"]) == 17.5
     # the snapshots: the stress at their steps, the damage statistics (peak: 2/3 the damage)
-    assert float(row["sigma of the 50 MPa dump (MPa)"]) == pytest.approx(
+    assert float(row["stress of the 50 MPa dump (MPa)"]) == pytest.approx(
         known["s"][known["k50"]] / 1e6, rel=1e-3)
-    assert 50.0 <= float(row["sigma of the 50 MPa dump (MPa)"]) < 50.0 + 1e-6 * SIGMA_P
+    assert 50.0 <= float(row["stress of the 50 MPa dump (MPa)"]) < 50.0 + 1e-6 * SIGMA_P
     assert float(row["50 MPa: outer damage"]) == pytest.approx(OUTER_MEAN, abs=1e-4)
     assert float(row["50 MPa: core damage"]) == pytest.approx(CORE_MEAN, abs=1e-4)
     assert float(row["50 MPa: damaged fraction"]) == pytest.approx(DAMAGED_FRACTION, abs=1e-4)
@@ -223,8 +223,17 @@ def test_cdem_shpb_writes_the_table_and_the_figures(run_dir):
     # broken links grow linearly, 1e4 at t_p of 4e4 created
     assert float(row["broken links at peak (%)"]) == pytest.approx(25.0, rel=1e-2)
     md = (folder / "lab_results.md").read_text()
-    assert "| ms9x_inertia | ms9x | inertia | 17.5 |" in md
-    assert f"{float(row['DIF']):.3f}" in md
+    # the main table: run, peak stress, plateau strain rate, strain at peak, DIF; then the
+    # details with the run again
+    main, details = [block.splitlines() for block in md.split("Results:\n\n")[1].split(
+        "Details:\n\n")]
+    assert main[0] == ("| run | peak stress (MPa) | plateau strain rate (1/s) | strain at peak "
+                       "| DIF |")
+    rate = float(row["plateau strain rate (1/s)"])
+    assert main[2].startswith(f"| ms9x_inertia | 120.0 | {rate:.4g} |")
+    assert main[2].endswith(f"| {float(row['DIF']):.3f} |")
+    assert details[2].startswith("| ms9x_inertia | ms9x | inertia | 17.5 |")
+    assert "DIF |" not in details[0] and "| peak stress (MPa) |" not in details[0]
     for name in ("stress_strain", "history", "dif", "links", "damage"):
         data = (folder / f"lab_{name}.png").read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n", name
@@ -330,7 +339,7 @@ def test_equilibrium_rate_spread_and_deformable_length(run_dir):
     assert proc.returncode == 0, proc.stderr
     (row,) = shpb_lab.read_table_csv(folder / "lab_results.csv")
     assert row["faces"] == "layer held"
-    assert float(row["equilibrium 2(F_in-F_out)/(F_in+F_out) at peak (%)"]) == pytest.approx(
+    assert float(row["force imbalance at peak (%)"]) == pytest.approx(
         100 * 2 * D, rel=1e-3)
     assert row["out of equilibrium at peak (over 5 %)"] == "yes"
     assert float(row["strain-rate spread (%)"]) == pytest.approx(100 * (hi - lo) / mean,
@@ -373,7 +382,7 @@ def test_a_run_in_equilibrium_is_not_flagged(run_dir):
     proc = cdem("shpb", "ms9x_inertia", "--prefix", "lab", cwd=folder)
     assert proc.returncode == 0, proc.stderr
     (row,) = shpb_lab.read_table_csv(folder / "lab_results.csv")
-    assert float(row["equilibrium 2(F_in-F_out)/(F_in+F_out) at peak (%)"]) == pytest.approx(
+    assert float(row["force imbalance at peak (%)"]) == pytest.approx(
         100 * 2 * e, rel=1e-3)
     assert row["out of equilibrium at peak (over 5 %)"] == "no"
     assert "out of equilibrium" not in proc.stdout
@@ -413,7 +422,8 @@ def test_stress_strain_figure_marks_equilibrium_fc_reference_and_experiment(run_
     loaded = np.abs(run.curves["sigma"][k]) > 0.05 * run.curves["sigma"].max()
     assert np.all(dotted[early & loaded]) and not np.any(solid[early & loaded][:-1])
     assert np.all(solid[~early]) and dotted[~early].sum() == 0
-    assert lines[f"fc = 50 MPa"].get_ydata()[0] == pytest.approx(50.0)
+    assert lines["static strength $f_\\mathrm{c}$ = 50.0 MPa"].get_ydata()[0] == \
+        pytest.approx(50.0)
     assert lines["quasi-static reference 140 MPa"].get_ydata()[0] == pytest.approx(140.0)
     np.testing.assert_allclose(lines["experiment: lab"].get_xdata(), [0, 0.01, 0.05])
     lo, hi = ax.get_ylim()
@@ -471,11 +481,11 @@ def test_dif_figure_spans_the_data_draws_ceb_within_its_validity_and_a_band(run_
     fig, ax = command.dif_axes([run, run], rows, 50e6, "measured", band)
     x_lo, x_hi = ax.get_xlim()
     y_lo, y_hi = ax.get_ylim()
-    assert x_lo == pytest.approx(100 / 3) and x_hi == pytest.approx(3000)
+    assert x_lo == pytest.approx(100 / 1.25) and x_hi == pytest.approx(1000 * 1.25)
     assert y_lo == pytest.approx(0.8) and y_hi == pytest.approx(1.15 * 3.5)
     (ceb,) = [ln for ln in ax.lines if ln.get_label().startswith("CEB-FIP 1990")]
     x = ceb.get_xdata()
-    assert x.min() == pytest.approx(100 / 3) and x.max() == pytest.approx(300.0)
+    assert x.min() == pytest.approx(100 / 1.25) and x.max() == pytest.approx(300.0)
     assert any(c.get_label() == "experimental DIFs" for c in ax.collections)
     import matplotlib.pyplot as plt
     plt.close(fig)

@@ -16,10 +16,38 @@ def pyplot():
 
 
 def run_name(paths):
-    """The run(s) a figure shows, for its title: the file names."""
+    """The run(s) a figure shows, for its title: the file names, an underscore of a run id
+    shown as a space (ms2b_inertia: 'ms2b inertia')."""
     if isinstance(paths, (str, Path)):
         paths = [paths]
-    return ", ".join(Path(p).name for p in paths)
+    return ", ".join(Path(p).name.replace("_", " ") for p in paths)
+
+
+# the symbols of the figures (matplotlib's mathtext: the underscore is a subscript there)
+STRENGTH = "$f_\\mathrm{c}$"
+
+
+def strength_text(fc):
+    """The static strength as every figure and table comment writes it: 'f_c = 60.3 MPa'."""
+    return f"{STRENGTH} = {fc / 1e6:.1f} MPa"
+
+
+def plain_log_axis(ax, axis="x"):
+    """A log axis labelled with plain numbers (200, 300, 500, not 2x10^2): the major ticks at
+    1, 2, 5 x 10^n, or at every integer x 10^n when fewer than three of those fall within the
+    limits; the minor ticks unlabelled."""
+    import numpy as np
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    side = ax.xaxis if axis == "x" else ax.yaxis
+    lo, hi = sorted(ax.get_xlim() if axis == "x" else ax.get_ylim())
+    for subs in ((1.0, 2.0, 5.0), tuple(range(1, 10))):
+        decades = np.arange(np.floor(np.log10(lo)), np.ceil(np.log10(hi)) + 1)
+        ticks = [m * 10 ** d for d in decades for m in subs]
+        if sum(lo <= t <= hi for t in ticks) >= 3:
+            break
+    side.set_major_locator(LogLocator(base=10, subs=subs))
+    side.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    side.set_minor_formatter(NullFormatter())
 
 
 def save(fig, path):

@@ -285,11 +285,12 @@ def _columns(header, rows):
     return {name: data[:, k] for k, name in enumerate(header)}
 
 
-def read_dump(path):
+def read_dump(path, steps=None):
     """Frames of a LAMMPS text dump (dump custom or dump local).
 
     Returns a list of dicts with keys "timestep", "natoms" (number of rows), "box" (list of
-    bound lines as float arrays) and "columns" (name -> numpy array).
+    bound lines as float arrays) and "columns" (name -> numpy array); with steps (a collection
+    of timesteps) only the frames at those timesteps, the others' rows skipped unread.
     """
     frames = []
     with open(path) as fh:
@@ -326,6 +327,9 @@ def read_dump(path):
             raise ValueError(f"{path}:{i + 1}: expected 'ITEM: ATOMS' or 'ITEM: ENTRIES'")
         names = item.split()[2:]
         i += 1
+        if steps is not None and step not in steps:
+            i += count
+            continue
         rows = []
         for k in range(count):
             words = need(i + k, f"{count} data rows").split()

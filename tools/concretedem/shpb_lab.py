@@ -43,7 +43,7 @@ from . import shpb
 from .concrete_file import read_header
 from .errors import InputError
 from .faces import FaceCondition
-from .lammpsio import read_ave_time, read_dump
+from .lammpsio import dump_timesteps, read_ave_time, read_dump
 
 PLATEAU_FROM = 0.5
 OUTER, CORE = 0.8, 0.5
@@ -271,10 +271,14 @@ def read_dif_band(path):
     return a[:, 0], a[:, 1], a[:, 2]
 
 
+# the margin of a DIF plot's log axis beyond the data, as a factor
+RATE_MARGIN = 1.25
+
+
 def dif_axes_limits(rates, difs, band=None):
-    """((x_lo, x_hi), (y_lo, y_hi)) of a DIF plot over the data: rates within a factor 3 on a
-    log axis, DIFs from 0.8 (below 1, the static line) to 15 % above the largest, the band's
-    too when given."""
+    """((x_lo, x_hi), (y_lo, y_hi)) of a DIF plot over the data only: rates within a factor
+    RATE_MARGIN on a log axis, DIFs from 0.8 (below 1, the static line) to 15 % above the
+    largest, the band's too when given."""
     rates = np.asarray(rates, float)
     difs = np.asarray(difs, float)
     lo, hi = rates.min(), rates.max()
@@ -282,7 +286,7 @@ def dif_axes_limits(rates, difs, band=None):
     if band is not None:
         lo, hi = min(lo, band[0].min()), max(hi, band[0].max())
         top = max(top, band[2].max())
-    return (lo / 3.0, hi * 3.0), (min(0.8, difs.min() * 0.9), 1.15 * top)
+    return (lo / RATE_MARGIN, hi * RATE_MARGIN), (min(0.8, difs.min() * 0.9), 1.15 * top)
 
 
 def static_strength(potential, which="measured"):
@@ -292,7 +296,8 @@ def static_strength(potential, which="measured"):
     order = ("measured", "target") if which == "measured" else ("target",)
     for key in order:
         if "fc" in header[key]:
-            return header[key]["fc"], f"{key} fc of {Path(potential).name}"
+            return header[key]["fc"], f"{key} on the assembly of {Path(potential).name}" \
+                if key == "measured" else f"{key} of {Path(potential).name}"
     raise InputError(f"{potential}: no fc in its header (give --fc)")
 
 
@@ -320,6 +325,26 @@ def snapshot(path):
         return None
     frames = read_dump(path)
     return frames[0] if frames else None
+
+
+def peak_snapshot(run):
+    """The dump frame nearest the time of the peak (the table's, peak()): among the frames of
+    the regular dumps (the .info's `dumps`) and of the triggered peak dump (written once sigma
+    has fallen below drop_fraction of its maximum, which can be long after the peak), the one
+    whose step is nearest the peak's. None if the run has neither."""
+    k = peak(run.curves)["index"]
+    step = run.series["TimeStep"][k]
+    best = None
+    for key in ("dumps", "dump_peak"):
+        path = run.path(key)
+        if path is None or not path.exists() or path.stat().st_size == 0:
+            continue
+        for s in dump_timesteps(path):
+            if best is None or abs(s - step) < abs(best[0] - step):
+                best = (s, path)
+    if best is None:
+        return None
+    return read_dump(best[1], steps={best[0]})[0]
 
 
 _LOOP = re.compile(r"^Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps")
@@ -383,7 +408,8 @@ def compare_faces(run, signals, window=None):
     return out
 
 
-# the results table: (key, header, format)
+# the results table: (key, header, format); the symbols (R, the imbalance) are defined in the
+# table's comment
 TABLE = (
     ("run", "run", "{}"), ("test", "test", "{}"), ("model", "model", "{}"),
     ("striker", "striker V0 (m/s)", "{:.4g}"),
@@ -393,32 +419,43 @@ TABLE = (
     ("edot_max", "max strain rate from half peak to peak (1/s)", "{:.4g}"),
     ("rate_spread", "strain-rate spread (%)", "{:.3g}"),
     ("edot_peak", "strain rate at peak (1/s)", "{:.4g}"),
-    ("peak", "peak stress (MPa)", "{:.5g}"),
+    ("peak", "peak stress (MPa)", "{:.1f}"),
     ("strain_peak", "strain at peak", "{:.4g}"),
     ("deformable_length", "deformable length (mm)", "{:.4g}"),
     ("strain_peak_deformable", "strain at peak over the deformable length", "{:.4g}"),
     ("plateau_rate_deformable", "plateau strain rate over the deformable length (1/s)", "{:.4g}"),
-    ("t_peak", "time to peak (us)", "{:.4g}"),
-    ("R_peak", "R at peak", "{:.3f}"),
-    ("equilibrium_peak", "equilibrium 2(F_in-F_out)/(F_in+F_out) at peak (%)", "{:.3g}"),
+    ("t_peak", "time to peak (µs)", "{:.4g}"),
+    ("R_peak", "force ratio R at peak", "{:.3f}"),
+    ("equilibrium_peak", "force imbalance at peak (%)", "{:.3g}"),
     ("equilibrium_flag", "out of equilibrium at peak (over 5 %)", "{}"),
-    ("fc", "fc (MPa)", "{:.4g}"),
+    ("fc", "fc (MPa)", "{:.1f}"),
     ("dif", "DIF", "{:.3f}"),
     ("reference", "quasi-static reference (MPa)", "{:.4g}"),
     ("dif_reference", "DIF against the reference", "{:.3f}"),
     ("dif_ceb", "CEB DIF at the plateau rate", "{:.3f}"),
     ("broken_peak", "broken links at peak (%)", "{:.3g}"),
-    ("s50_sigma", "sigma of the 50 MPa dump (MPa)", "{:.4g}"),
+    ("s50_sigma", "stress of the 50 MPa dump (MPa)", "{:.4g}"),
     ("s50_outer", "50 MPa: outer damage", "{:.4f}"),
     ("s50_core", "50 MPa: core damage", "{:.4f}"),
     ("s50_fraction", "50 MPa: damaged fraction", "{:.4f}"),
-    ("pk_sigma", "sigma of the peak dump (MPa)", "{:.4g}"),
+    ("pk_time", "time of the dump nearest the peak (µs)", "{:.4g}"),
+    ("pk_sigma", "stress of the dump nearest the peak (MPa)", "{:.4g}"),
     ("pk_outer", "peak: outer damage", "{:.4f}"),
     ("pk_core", "peak: core damage", "{:.4f}"),
     ("pk_fraction", "peak: damaged fraction", "{:.4f}"),
     ("steps", "steps", "{:d}"), ("ranks", "ranks", "{:d}"),
     ("run_time", "run time (s)", "{:.4g}"),
 )
+
+# the short table a paper shows; the others are the details table's (with the run)
+MAIN_KEYS = ("run", "peak", "plateau_rate", "strain_peak", "dif")
+
+
+def table_parts():
+    """(main, details): the columns of TABLE in the main table and in the details table."""
+    main = [col for key in MAIN_KEYS for col in TABLE if col[0] == key]
+    details = [col for col in TABLE if col[0] == "run" or col[0] not in MAIN_KEYS]
+    return main, details
 
 
 def results_row(run, fc, reference=None):
@@ -449,8 +486,7 @@ def results_row(run, fc, reference=None):
                dif=p["sigma"] / fc, dif_ceb=float(ceb_compression_dif(rate, fc)),
                broken_peak=100 * p["broken"] / c["created"][p["index"]])
     radius = 0.5 * float(run.info["diameter"])
-    for prefix, key in (("s50", "dump_s50"), ("pk", "dump_peak")):
-        frame = snapshot(run.path(key))
+    for prefix, frame in (("s50", snapshot(run.path("dump_s50"))), ("pk", peak_snapshot(run))):
         if frame is None:
             continue
         s = damage_statistics(frame, radius)
@@ -458,6 +494,8 @@ def results_row(run, fc, reference=None):
         row.update({f"{prefix}_sigma": c["sigma"][k] * 1e-6, f"{prefix}_outer": s["outer_mean"],
                     f"{prefix}_core": s["core_mean"],
                     f"{prefix}_fraction": s["damaged_fraction"]})
+        if prefix == "pk":
+            row["pk_time"] = c["t"][k] * 1e6
     timing = run_time(run.path("log"))
     if timing:
         row.update(run_time=timing[0], ranks=timing[1], steps=timing[2])
@@ -479,13 +517,20 @@ def write_table_csv(path, rows):
 
 
 def write_table_markdown(path, rows, comments=()):
+    """The main table (MAIN_KEYS) and below it the details table (the other columns), with
+    the comments first."""
+    main, details = table_parts()
     with open(path, "w") as fh:
         for c in comments:
             fh.write(f"{c}\n\n")
-        fh.write("| " + " | ".join(header for _, header, _ in TABLE) + " |\n")
-        fh.write("|" + " --- |" * len(TABLE) + "\n")
-        for row in rows:
-            fh.write("| " + " | ".join(table_cell(row[key], fmt) for key, _, fmt in TABLE) + " |\n")
+        for title, table in (("Results", main), ("Details", details)):
+            fh.write(f"{title}:\n\n")
+            fh.write("| " + " | ".join(header for _, header, _ in table) + " |\n")
+            fh.write("|" + " --- |" * len(table) + "\n")
+            for row in rows:
+                fh.write("| " + " | ".join(table_cell(row[key], fmt) for key, _, fmt in table)
+                         + " |\n")
+            fh.write("\n")
 
 
 def read_table_csv(path):

@@ -3,22 +3,27 @@
 Reads the runs of examples/shpb/in.shpb (each RUN is the prefix of its files, or its .info
 file) and writes, with PREFIX = --prefix:
 
-    PREFIX_stress_strain.png   sigma against strain of every run (Eq. 8 against Eq. 7
+    PREFIX_stress_strain.png   stress against strain of every run (Eq. 8 against Eq. 7
                                integrated; the paper's Fig. 7)
-    PREFIX_history.png         sigma(t), edot(t), R(t) = F_out/F_in and the equilibrium
-                               2 (F_in - F_out)/(F_in + F_out) with the 5 % band
+    PREFIX_history.png         stress, strain rate, the force ratio R = F_out/F_in and the
+                               imbalance 2 (F_in - F_out)/(F_in + F_out) against time, with
+                               the 5 % band of equilibrium
     PREFIX_dif.png             DIF = peak / fc against the plateau strain rate, with the
                                CEB-FIP 1990 compression curve
     PREFIX_links.png           broken links against time
-    PREFIX_damage.png          axial cuts coloured by damage at sigma = 50 MPa and at the peak
-                               (the paper's Fig. 8), for the --maps runs
-    PREFIX_results.csv, .md    the results table (one row per run)
+    PREFIX_damage.png          axial cuts coloured by damage at 50 MPa and at the peak (the
+                               paper's Fig. 8), for the --maps runs: the peak's is the dump
+                               frame nearest the table's time of the peak, its title gives
+                               that frame's time
+    PREFIX_results.md          the results table (run, peak stress, plateau strain rate,
+                               strain at peak, DIF), then the details table (the rest)
+    PREFIX_results.csv         every column of both, one row per run
     PREFIX_reference.csv, .md  with --reference: peak / fc_ref against the plateau strain
                                rate for each face condition, beside peak / fc
     PREFIX_dif_reference.png   with --reference: peak / fc_ref against the plateau strain
                                rate, one series per face condition
-    RUN.curves.csv             per run: t, sigma, edot, strain, R, equilibrium, strain over
-                               the deformable length
+    RUN.curves.csv             per run: time, stress, strain rate, strain, force ratio R,
+                               force imbalance, strain over the deformable length
 
 The static strength fc is the one measured on the assembly as recorded in the header of the
 run's parameter file (--fc-source target: the target fc; --fc PA: a given value). The plateau
@@ -84,7 +89,7 @@ def register(subparsers):
 
 def static_strength(args, runs):
     if args.fc is not None:
-        return args.fc, "--fc"
+        return args.fc, "given on the command line"
     found = {shpb_lab.static_strength(r.path("potential"), args.fc_source) for r in runs}
     if len({fc for fc, _ in found}) > 1:
         raise InputError("the runs' parameter files give different fc: "
@@ -130,14 +135,17 @@ def run(args):
               + (" OUT OF EQUILIBRIUM at the peak (over 5 %)"
                  if row["equilibrium_flag"] == "yes" else ""))
     out = args.prefix
-    comment = (f"fc = {fc / 1e6:.4g} MPa ({fc_source}); plateau strain rate: the mean of "
-               f"Eq. 7 from sigma = {shpb_lab.PLATEAU_FROM:g} x peak to the peak, its min and "
-               "max over that branch and the spread (max - min) / mean; equilibrium: "
-               "2 (F_in - F_out) / (F_in + F_out), out of equilibrium above 5 %; deformable "
+    comment = (f"fc = {fc / 1e6:.1f} MPa ({fc_source}); plateau strain rate: the mean of "
+               f"Eq. 7 from the stress's first {shpb_lab.PLATEAU_FROM:g} x peak to the peak, "
+               "its min and max over that branch and the spread (max - min) / mean; force "
+               "ratio R: the output face's force over the input face's; force imbalance: "
+               "twice their difference over their sum, out of equilibrium above 5 %; "
+               "deformable "
                "length: the specimen's with wall faces, between the layers' innermost element "
                "centres with layer faces; damage: "
                f"outer ring r > {shpb_lab.OUTER:g} R, core r < {shpb_lab.CORE:g} R, damaged "
-               "fraction: elements with a broken link. Written by cdem shpb from "
+               "fraction: elements with a broken link; the peak's damage: the dump frame "
+               "nearest the time of the peak. Written by cdem shpb from "
                + ", ".join(f"{r.name}.info" for r in runs) + ".")
     shpb_lab.write_table_csv(f"{out}_results.csv", rows)
     shpb_lab.write_table_markdown(f"{out}_results.md", rows, [comment])
@@ -146,9 +154,10 @@ def run(args):
     written = [f"{out}_results.csv", f"{out}_results.md"]
     if used:
         write_dif_table(f"{out}_reference.csv", f"{out}_reference.md", rows, [
-            f"fc = {fc / 1e6:.4g} MPa ({fc_source}); fc_ref: the strength of the same "
+            f"fc = {fc / 1e6:.1f} MPa ({fc_source}); fc_ref: the strength of the same "
             "specimen tested quasi-statically between the same faces; plateau strain rate: "
-            f"the mean of Eq. 7 from sigma = {shpb_lab.PLATEAU_FROM:g} x peak to the peak. "
+            f"the mean of Eq. 7 from the stress's first {shpb_lab.PLATEAU_FROM:g} x peak to "
+            "the peak. "
             "Written by cdem shpb from " + ", ".join(f"{r.name}.info" for r in runs) + "."])
         written += [f"{out}_reference.csv", f"{out}_reference.md",
                     dif_reference_figure(rows, f"{out}_dif_reference.png")]
@@ -204,16 +213,26 @@ def write_curves(r):
     c = r.curves
     path = r.folder / f"{r.name}.curves.csv"
     with open(path, "w") as fh:
-        fh.write("t (s),sigma (MPa),edot (1/s),strain,R,equilibrium,"
-                 "strain over the deformable length\n")
+        fh.write("time (s),stress (MPa),strain rate (1/s),strain,force ratio R,"
+                 "force imbalance,strain over the deformable length\n")
         for k in range(len(c["t"])):
             fh.write(f"{c['t'][k]!r},{1e-6 * c['sigma'][k]!r},{c['edot'][k]!r},"
                      f"{c['strain'][k]!r},{c['R'][k]!r},{c['equilibrium'][k]!r},"
                      f"{c['strain_deformable'][k]!r}\n")
 
 
+def faces_text(info):
+    """The faces in words and symbols: 'layer held', 'wall, μ = 0.1', 'wall, μ = ∞'."""
+    text = shpb_lab.faces_label(info)
+    if text.startswith("wall mu "):
+        mu = text[len("wall mu "):]
+        return f"wall, μ = {'∞' if mu == 'inf' else mu}"
+    return text
+
+
 def label(r):
-    faces = f", {shpb_lab.faces_label(r.info)}" if "face" in r.info else ""
+    """A run in a legend: its test and model, the faces and the rise when the run sets them."""
+    faces = f", {faces_text(r.info)}" if "face" in r.info else ""
     rise = float(r.info.get("rise", -1))
     if rise >= 0:
         faces += f", rise {1e6 * rise:.3g} µs"
@@ -225,7 +244,10 @@ def loading(r):
     return r.curves["t"] >= 0
 
 
-EQUILIBRIUM_NOTE = "dotted: out of equilibrium, |2 (F_in - F_out)/(F_in + F_out)| > 5 %"
+EQUILIBRIUM_NOTE = "dotted: out of equilibrium, the face forces more than 5 % apart"
+FORCE_IN, FORCE_OUT = "$F_\\mathrm{in}$", "$F_\\mathrm{out}$"
+IMBALANCE = ("$\\Delta = 2(F_\\mathrm{in} - F_\\mathrm{out})/(F_\\mathrm{in} + "
+             "F_\\mathrm{out})$")
 
 
 def stress_strain_axes(runs, fc=None, reference=None, experiments=()):
@@ -256,7 +278,8 @@ def stress_strain_axes(runs, fc=None, reference=None, experiments=()):
         ax.plot(strain, 1e-6 * stress, "k-", lw=1.0, alpha=0.8, label=f"experiment: {name}")
         top = max(top, 1e-6 * float(np.max(stress)))
     if fc is not None:
-        ax.axhline(1e-6 * fc, color="0.35", ls="--", lw=0.9, label=f"fc = {fc / 1e6:.4g} MPa")
+        ax.axhline(1e-6 * fc, color="0.35", ls="--", lw=0.9,
+                   label=f"static strength {figures.strength_text(fc)}")
         top = max(top, 1e-6 * fc)
     if reference is not None and not isinstance(reference, dict):
         reference = {"": reference}
@@ -268,8 +291,8 @@ def stress_strain_axes(runs, fc=None, reference=None, experiments=()):
         top = max(top, 1e-6 * value)
     ax.set_ylim(0.0, 1.08 * top if top > 0 else 1.0)
     ax.set_xlim(left=0.0)
-    ax.set_xlabel("axial strain, Eq. 7 integrated (-)")
-    ax.set_ylabel("axial stress, Eq. 8 (MPa)")
+    ax.set_xlabel("axial strain (-)")
+    ax.set_ylabel("axial stress (MPa)")
     ax.set_title(f"SHPB stress-strain: {figures.run_name([r.name for r in runs])}\n"
                  f"({EQUILIBRIUM_NOTE})", fontsize=8)
     ax.legend(fontsize=7)
@@ -293,13 +316,15 @@ def history_figure(runs, path):
         axes[1].plot(t, c["edot"][k], lw=1.1)
         axes[2].plot(t, c["R"][k], lw=1.1)
         axes[3].plot(t, 100 * c["equilibrium"][k], lw=1.1)
-    axes[0].set_ylabel("stress, Eq. 8 (MPa)")
-    axes[1].set_ylabel("strain rate, Eq. 7 (1/s)")
-    axes[2].set_ylabel("R = F_out / F_in (-)")
+    axes[0].set_ylabel("axial stress (MPa)")
+    axes[1].set_ylabel("strain rate (1/s)")
+    axes[2].set_ylabel(f"force ratio {FORCE_OUT}/{FORCE_IN} (-)")
     axes[2].set_ylim(0, 2)
     limit = 100 * shpb.EQUILIBRIUM_LIMIT
-    axes[3].axhspan(-limit, limit, color="0.85", lw=0)
-    axes[3].set_ylabel("2 (F_in - F_out) / (F_in + F_out) (%)")
+    axes[3].axhspan(-limit, limit, color="0.85", lw=0,
+                    label=f"equilibrium: within ±{limit:g} %")
+    axes[3].set_ylabel("force imbalance Δ (%)")
+    axes[3].legend(fontsize=7, loc="lower right", title=IMBALANCE, title_fontsize=7)
     axes[3].set_ylim(-50, 50)
     axes[3].set_xlabel("time from the pulse's foot at the input face (µs)")
     axes[0].legend(fontsize=8)
@@ -327,26 +352,32 @@ def dif_axes(runs, rows, fc, fc_source, band=None):
     if lo < hi:
         edot = np.logspace(np.log10(lo), np.log10(hi), 200)
         ax.plot(edot, shpb_lab.ceb_compression_dif(edot, fc), "k-", lw=1.0,
-                label=f"CEB-FIP 1990, compression (fcs = {fc / 1e6:.3g} MPa), "
-                      f"up to {shpb_lab.CEB_VALIDITY[1]:g} 1/s")
+                label=f"CEB-FIP 1990, compression, {figures.strength_text(fc)} "
+                      f"(up to {shpb_lab.CEB_VALIDITY[1]:g} 1/s)")
     if band is not None:
         ax.fill_between(band[0], band[1], band[2], color="tab:orange", alpha=0.25, lw=0,
                         label="experimental DIFs")
     markers = {"inertia": "o", "rate": "s"}
     for r, row in zip(runs, rows):
         ax.plot(row["plateau_rate"], row["dif"], markers.get(row["model"], "^"), ms=6,
-                label=f"{label(r)}: {row['peak']:.4g} MPa")
+                label=f"{label(r)}: peak {row['peak']:.1f} MPa")
     ax.axhline(1.0, color="0.6", lw=0.8)
     ax.set_xscale("log")
     ax.set_xlim(x_lo, x_hi)
     ax.set_ylim(y_lo, y_hi)
-    ax.set_xlabel("strain rate (1/s): plateau of Eq. 7 for the runs")
-    ax.set_ylabel("DIF = peak stress / fc (-)")
-    ax.set_title(f"dynamic increase factor, fc = {fc / 1e6:.4g} MPa ({fc_source})", fontsize=9)
+    figures.plain_log_axis(ax, "x")
+    ax.set_xlabel("plateau strain rate (1/s)")
+    ax.set_ylabel(f"DIF = peak stress / {figures.STRENGTH} (-)")
+    ax.set_title(f"dynamic increase factor, {figures.strength_text(fc)}\n({fc_source})",
+                 fontsize=9)
     ax.legend(fontsize=7)
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
     return fig, ax
+
+
+# the strength of the quasi-static test of the same specimen between the same faces
+REFERENCE_STRENGTH = "$f_\\mathrm{c,ref}$"
 
 
 def dif_reference_figure(rows, path):
@@ -366,12 +397,12 @@ def dif_reference_axes(rows):
     for faces, group in groups.items():
         ax.plot([r["plateau_rate"] for r in group], [r["dif_reference"] for r in group],
                 "o-", ms=5, lw=1.1,
-                label=f"{faces}: fc_ref = {group[0]['reference']:.4g} MPa")
+                label=f"{faces}: {REFERENCE_STRENGTH} = {group[0]['reference']:.1f} MPa")
     ax.axhline(1.0, color="0.6", lw=0.8)
     ax.margins(x=0.1)
     ax.set_ylim(0.0, 1.15 * max([1.0] + [r["dif_reference"] for r in chosen]))
-    ax.set_xlabel("strain rate (1/s): plateau of Eq. 7")
-    ax.set_ylabel("peak stress / fc_ref (-)")
+    ax.set_xlabel("plateau strain rate (1/s)")
+    ax.set_ylabel(f"peak stress / {REFERENCE_STRENGTH} (-)")
     ax.set_title("SHPB peak against the quasi-static test of the same specimen with the same "
                  "faces", fontsize=9)
     ax.legend(fontsize=7)
@@ -395,23 +426,38 @@ def links_figure(runs, path):
     return figures.save(fig, path)
 
 
+def damage_panels(r):
+    """[(title, frame)] of a run's damage figure: the triggered 50 MPa dump and the dump frame
+    nearest the time of the peak (shpb_lab.peak_snapshot, the table's peak), each titled with
+    its own time and stress."""
+    p = shpb_lab.peak(r.curves)
+    row = []
+    for what, frame in (("50 MPa", shpb_lab.snapshot(r.path("dump_s50"))),
+                        ("peak", shpb_lab.peak_snapshot(r))):
+        if frame is None:
+            print(f"{r.name}: no {what} snapshot, not drawn")
+            continue
+        k = shpb_lab.time_of_step(r, frame["timestep"])
+        sigma, t = 1e-6 * r.curves["sigma"][k], 1e6 * r.curves["t"][k]
+        if what == "peak":
+            title = (f"{label(r)}, nearest the peak\nt = {t:.1f} µs, {sigma:.1f} MPa "
+                     f"(peak {1e-6 * p['sigma']:.1f} MPa at {1e6 * p['t']:.1f} µs)")
+        else:
+            title = f"{label(r)}, stress first at 50 MPa\nt = {t:.1f} µs, {sigma:.1f} MPa"
+        row.append((title, frame, t))
+    return row
+
+
 def damage_figure(runs, path, half_width=None):
-    """Axial cuts y = mean (the plane through the axis) of the 50 MPa and the peak snapshots,
-    one row per run."""
-    panels = []
-    for r in runs:
-        row = []
-        for key, what in (("dump_s50", "sigma = 50 MPa"), ("dump_peak", "peak")):
-            frame = shpb_lab.snapshot(r.path(key))
-            if frame is None:
-                print(f"{r.name}: no {what} snapshot ({r.path(key)}), not drawn")
-                continue
-            k = shpb_lab.time_of_step(r, frame["timestep"])
-            sigma = 1e-6 * r.curves["sigma"][k]
-            row.append((f"{label(r)}, {what}\n({sigma:.4g} MPa, t = "
-                        f"{1e6 * r.curves['t'][k]:.3g} µs)", frame))
-        if row:
-            panels.append(row)
+    """Axial cuts y = mean (the plane through the axis) of the 50 MPa snapshot and of the dump
+    frame nearest the peak, one row per run."""
+    fig = damage_axes(runs, half_width)
+    return figures.save(fig, path) if fig is not None else None
+
+
+def damage_axes(runs, half_width=None):
+    """The damage figure (damage_figure), or None without any snapshot."""
+    panels = [row for row in (damage_panels(r) for r in runs) if row]
     if not panels:
         return None
     plt = figures.pyplot()
@@ -427,7 +473,7 @@ def damage_figure(runs, path, half_width=None):
             if j >= len(row):
                 ax.set_axis_off()
                 continue
-            title, frame = row[j]
+            title, frame, _ = row[j]
             c = frame["columns"]
             x = np.column_stack([c["x"], c["y"], c["z"]])
             collection = figures.draw_axial_cut(ax, x, c["radius"], c["c_damage"], norm,
@@ -438,4 +484,4 @@ def damage_figure(runs, path, half_width=None):
     fig.colorbar(collection, ax=[a for row in axes for a in row], label=figures.DAMAGE_LABEL,
                  shrink=0.8)
     fig.suptitle("damage on the axial cut y = 0 (input bar below)", fontsize=10)
-    return figures.save(fig, path)
+    return fig
