@@ -198,16 +198,15 @@ def record_length_warning(length, start):
 
 def plot(path, faces, q):
     """Forces, velocities, stress-strain and R in one figure (300 dpi)."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from . import figures
+    plt = figures.pyplot()
     t_us = (faces.time - q["start_time"]) * 1e6
     fig, ax = plt.subplots(2, 2, figsize=(10, 7))
-    ax[0, 0].plot(t_us, q["F_in"] * 1e-3, label="F_in")
-    ax[0, 0].plot(t_us, q["F_out"] * 1e-3, label="F_out")
+    ax[0, 0].plot(t_us, q["F_in"] * 1e-3, label="input face")
+    ax[0, 0].plot(t_us, q["F_out"] * 1e-3, label="output face")
     ax[0, 0].set(xlabel="time from the incident pulse's start (µs)", ylabel="face force (kN)")
-    ax[0, 1].plot(t_us, q["V_in"], label="V_in")
-    ax[0, 1].plot(t_us, q["V_out"], label="V_out")
+    ax[0, 1].plot(t_us, q["V_in"], label="input face")
+    ax[0, 1].plot(t_us, q["V_out"], label="output face")
     ax[0, 1].set(xlabel="time from the incident pulse's start (µs)",
                  ylabel="face velocity (m/s)")
     for k, name in (("1", "one-wave"), ("2", "two-wave"), ("3", "three-wave")):
@@ -216,7 +215,7 @@ def plot(path, faces, q):
     ax[1, 1].plot(t_us, q["R"])
     ax[1, 1].axhline(1.0, color="0.5", lw=0.8)
     ax[1, 1].set(xlabel="time from the incident pulse's start (µs)",
-                 ylabel="R = F_out / F_in (-)", ylim=(-0.5, 2.0))
+                 ylabel="force ratio $F_\\mathrm{out}/F_\\mathrm{in}$ (-)", ylim=(-0.5, 2.0))
     # the time axes show the pulse: where either face force exceeds 1 % of its peak, +-20 %
     loaded = ((np.abs(q["F_in"]) > 0.01 * np.max(np.abs(q["F_in"])))
               | (np.abs(q["F_out"]) > 0.01 * np.max(np.abs(q["F_out"]))))
@@ -229,8 +228,7 @@ def plot(path, faces, q):
         if a.get_legend_handles_labels()[0]:
             a.legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=300)
-    plt.close(fig)
+    figures.save(fig, path)
 
 
 def main(args):

@@ -79,6 +79,7 @@ def run(args):
     panels += [(f"section {args.axis} = {1e3 * s:.4g} mm",
                 cut(x, radius, damage, k, s, section_plane, args.half_width))
                for s in sections]
+    print(f"{args.dump}: damage from the column {name}, step {frame['timestep']}")
     for title, (xy, r, d, _) in panels:
         if len(r):
             print(f"{title}: {len(r)} elements, mean damage {d.mean():.4g}")
@@ -105,7 +106,7 @@ def run(args):
     if sections:
         figures.share_limits(sections)
     fig.colorbar(collection, ax=list(axes[0]), label=figures.DAMAGE_LABEL, shrink=0.85)
-    fig.suptitle(f"damage ({name}): {figures.run_name(args.dump)}, step {frame['timestep']}",
+    fig.suptitle(f"damage: {figures.run_name(args.dump)}, step {frame['timestep']}",
                  fontsize=10)
     figures.save(fig, args.output)
     print(f"wrote {args.output}")

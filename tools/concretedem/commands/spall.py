@@ -328,14 +328,14 @@ def history_figure(name, r):
     ax = axes[1, 0]
     for j, p in enumerate(r["planes"]):
         ax.plot(t_us, 1e-6 * r["sigma"][:, p["index"]], lw=1.0,
-                label=f"plane {j + 1} (Z_c = {1e3 * p['Z_c']:.0f} mm)")
+                label=f"plane {j + 1} ($Z_\\mathrm{{c}}$ = {1e3 * p['Z_c']:.0f} mm)")
         if p["t_rupture"] is not None:
             ax.axvline(1e6 * p["t_rupture"], color=f"C{j}", lw=0.6, ls=":")
         if p["sigma_hom"] is not None:
             ax.plot(1e6 * p["t_sigma_hom"], 1e-6 * p["sigma_hom"], "o", color=f"C{j}", ms=4)
     if sigma_td is not None:
         ax.axhline(1e-6 * sigma_td, color="k", lw=0.8, ls="--", gid="reference sigma_td",
-                   label=f"experiment {test}: σ_td = {1e-6 * sigma_td:.1f} MPa")
+                   label=f"experiment {test}: $\\sigma_\\mathrm{{td}}$ = {1e-6 * sigma_td:.1f} MPa")
     ax.set_xlim(0, t_end_us)
     ax.set_xlabel("time after impact (µs)")
     ax.set_ylabel("homogenized axial stress (MPa)")
@@ -347,10 +347,10 @@ def history_figure(name, r):
     for j, p in enumerate(r["planes"]):
         ts = np.array(p["V_e_series"])
         ax.plot(1e3 * ts[:, 0], ts[:, 1], "o-", ms=2.5, lw=0.8,
-                label=f"plane {j + 1}: V_e = {p['V_e']:.2f} m/s")
+                label=f"plane {j + 1}: $V_\\mathrm{{e}}$ = {p['V_e']:.2f} m/s")
     for k, v in enumerate(paper_V_e):
         ax.axhline(v, color="k", lw=0.8, ls=("--", "-.")[k % 2], gid="reference V_e",
-                   label=f"paper, {test} {model}: V_e = {v:.1f} m/s")
+                   label=f"paper, {test} {model}: $V_\\mathrm{{e}}$ = {v:.1f} m/s")
     ax.set_xlabel("time after impact (ms)")
     ax.set_ylabel("relative velocity of the pieces (m/s)")
     ax.set_title("fragments: free side minus impacted side", fontsize=9)
