@@ -116,39 +116,80 @@ struct LinkNormalState {
 enum class Softening { LINEAR = 0, EXPONENTIAL = 1, BILINEAR = 2 };
 constexpr double EXP_RESIDUAL = 0.01;
 
+// What a rate law that raised the strength at onset (TS = DIF T_s S) does to the softening
+// branch (Section 5 of shared/SPEC.md, "the fracture energy is the material's"): its lengths
+// after onset (u_k - u_e, u_r - u_e, the exponential's decay length) are those of the static
+// link times DIF^(fracture_exponent - 1), so that the energy of the softening branch grows as
+// DIF^fracture_exponent. 2 is the paper's law (every length scales with u_e = TS / Kn, the
+// fracture work with DIF^2); 1 keeps the static rupture opening (u_r - u_e as without a rate
+// law: the fracture work grows as DIF); 0 keeps the static fracture energy of the branch.
+constexpr double FRACTURE_EXPONENT_PAPER = 2.0;
+
 struct NormalLaw {
   Softening shape = Softening::LINEAR;
   double zeta = 0.0;
   double knee_force = 0.0;    // bilinear: N at the knee over T S, in (0, 1)
   double knee_zeta = 0.0;     // bilinear: (u_k - u_e) / u_e, in (0, zeta)
+  double fracture_exponent = FRACTURE_EXPONENT_PAPER;    // in [0, 2]
 
-  // u_r / u_e
-  double rupture_ratio() const
+  // The length scale ell of the softening branch of a link of onset strength TS whose static
+  // strength is TS_static (TS_static <= 0: no rate law, ell = u_e): u_e DIF^(m - 2) with
+  // DIF = TS / TS_static, m = fracture_exponent, i.e. u_e,static DIF^(m - 1).
+  double length(double u_e, double TS, double TS_static) const
   {
-    return shape == Softening::EXPONENTIAL ? 1.0 - zeta * std::log(EXP_RESIDUAL) : 1.0 + zeta;
+    if (fracture_exponent == FRACTURE_EXPONENT_PAPER || TS_static <= 0.0 || TS == TS_static)
+      return u_e;
+    return u_e * std::pow(TS / TS_static, fracture_exponent - FRACTURE_EXPONENT_PAPER);
   }
 
-  // the envelope N_env(u_max) for u_e <= u_max < u_r, strength force TS
-  double envelope(double u_max, double u_e, double TS) const
+  // u_r - u_e over the length scale ell
+  double rupture_lengths() const
+  {
+    return shape == Softening::EXPONENTIAL ? -zeta * std::log(EXP_RESIDUAL) : zeta;
+  }
+
+  // u_r / u_e of a link whose softening length is its onset extension (no rate law, or the
+  // paper's fracture_exponent 2)
+  double rupture_ratio() const { return 1.0 + rupture_lengths(); }
+
+  // the extension at rupture, u_e + rupture_lengths() ell, and the bilinear law's knee,
+  // u_e + knee_zeta ell (written as the ratio times u_e where ell = u_e, the paper's case,
+  // so that it rounds as it always has)
+  double rupture_extension(double u_e, double ell) const
+  {
+    return ell == u_e ? rupture_ratio() * u_e : u_e + rupture_lengths() * ell;
+  }
+  double knee_extension(double u_e, double ell) const
+  {
+    return ell == u_e ? (1.0 + knee_zeta) * u_e : u_e + knee_zeta * ell;
+  }
+
+  // the envelope N_env(u_max) for u_e <= u_max < u_r, strength force TS, length scale ell
+  double envelope(double u_max, double u_e, double TS, double ell) const
   {
     if (zeta <= 0.0) return TS;
     if (shape == Softening::LINEAR) {
-      const double u_r = (1.0 + zeta) * u_e;
+      const double u_r = rupture_extension(u_e, ell);
       return TS * (u_r - u_max) / (u_r - u_e);
     }
     if (shape == Softening::BILINEAR) {
-      const double u_k = (1.0 + knee_zeta) * u_e, u_r = (1.0 + zeta) * u_e;
+      const double u_k = knee_extension(u_e, ell), u_r = rupture_extension(u_e, ell);
       if (u_max <= u_k) return TS * (1.0 - (1.0 - knee_force) * (u_max - u_e) / (u_k - u_e));
       return TS * knee_force * (u_r - u_max) / (u_r - u_k);
     }
-    return TS * std::exp(-(u_max - u_e) / (zeta * u_e));
+    return TS * std::exp(-(u_max - u_e) / (zeta * ell));
+  }
+  double envelope(double u_max, double u_e, double TS) const
+  {
+    return envelope(u_max, u_e, TS, u_e);
   }
 
   // Tensile force N (positive in tension) of a link at extension u = D - D0 for the current
-  // tensile strength force TS = T S. Updates the state: onset at u_e = TS/Kn, softening along
-  // the envelope to rupture at u_r, secant unloading to the origin; compression (u <= 0) acts
-  // with full Kn whatever the damage.
-  double force(double u, double Kn, double TS, LinkNormalState &st) const
+  // tensile strength force TS = T S (rated by a rate law: TS_static is then the static T_s S,
+  // for the softening lengths; <= 0: TS is static). Updates the state: onset at u_e = TS/Kn,
+  // softening along the envelope to rupture at u_r, secant unloading to the origin;
+  // compression (u <= 0) acts with full Kn whatever the damage.
+  double force(double u, double Kn, double TS, LinkNormalState &st, double TS_static = 0.0) const
   {
     if (st.broken) return 0.0;
     if (u <= 0.0) return Kn * u;    // compression: full stiffness, no limit
@@ -159,65 +200,73 @@ struct NormalLaw {
       st.u_max = u;
     }
     const double u_e = st.strength / Kn;
+    const double ell = length(u_e, st.strength, TS_static);
     if (u > st.u_max) st.u_max = u;
-    if (st.u_max >= rupture_ratio() * u_e) {
+    if (st.u_max >= rupture_extension(u_e, ell)) {
       st.broken = true;
       return 0.0;
     }
     // envelope value at the largest extension, then the secant through the origin
-    return envelope(st.u_max, u_e, st.strength) * (u / st.u_max);
+    return envelope(st.u_max, u_e, st.strength, ell) * (u / st.u_max);
   }
 
   // Softening damage D = 1 - N_env(u_max) / (T S): 0 before and at onset, 1 at rupture (for
   // linear softening (u_max - u_e) / (u_r - u_e)).
-  double damage(const LinkNormalState &st, double Kn) const
+  double damage(const LinkNormalState &st, double Kn, double TS_static = 0.0) const
   {
     if (st.broken) return 1.0;
     if (!st.softening || st.strength <= 0.0) return 0.0;
-    return 1.0 - envelope(st.u_max, st.strength / Kn, st.strength) / st.strength;
+    const double u_e = st.strength / Kn;
+    return 1.0 -
+        envelope(st.u_max, u_e, st.strength, length(u_e, st.strength, TS_static)) / st.strength;
   }
 
   // Secant damage D_s = 1 - N_env(u_max) / (Kn u_max), the loss of the secant stiffness (YADE
   // CPM's omega): 0 at onset, 1 at rupture, and above D in between (at 2 u_e with a slowly
   // falling envelope it is already about 1/2)
-  double secant_damage(const LinkNormalState &st, double Kn) const
+  double secant_damage(const LinkNormalState &st, double Kn, double TS_static = 0.0) const
   {
     if (st.broken) return 1.0;
     if (!st.softening || st.strength <= 0.0 || st.u_max <= 0.0) return 0.0;
-    return 1.0 - envelope(st.u_max, st.strength / Kn, st.strength) / (Kn * st.u_max);
+    const double u_e = st.strength / Kn;
+    return 1.0 -
+        envelope(st.u_max, u_e, st.strength, length(u_e, st.strength, TS_static)) / (Kn * st.u_max);
   }
 
   // Energy dissipated by a link whose largest extension after onset is u_max (strength TS fixed
-  // at onset): the area under the envelope up to u_max less the elastic energy that the secant
-  // to the origin still holds, 0.5 N_env u_max; once broken, the whole area to u_r.
-  double dissipation(double u_max, double Kn, double TS) const
+  // at onset, TS_static as in force()): the area under the envelope up to u_max less the
+  // elastic energy that the secant to the origin still holds, 0.5 N_env u_max; once broken, the
+  // whole area to u_r.
+  double dissipation(double u_max, double Kn, double TS, double TS_static = 0.0) const
   {
     if (TS <= 0.0 || u_max <= 0.0) return 0.0;
     const double u_e = TS / Kn;
-    const double u_r = rupture_ratio() * u_e;
+    const double ell = length(u_e, TS, TS_static);
+    const double u_r = rupture_extension(u_e, ell);
     const double u = u_max < u_r ? u_max : u_r;
     double area = 0.5 * TS * u_e;
     if (zeta > 0.0 && u > u_e) {
-      const double u_k = (1.0 + knee_zeta) * u_e;
+      const double u_k = knee_extension(u_e, ell);
       if (shape == Softening::LINEAR)
-        area += 0.5 * (TS + envelope(u, u_e, TS)) * (u - u_e);
+        area += 0.5 * (TS + envelope(u, u_e, TS, ell)) * (u - u_e);
       else if (shape == Softening::BILINEAR && u <= u_k)
-        area += 0.5 * (TS + envelope(u, u_e, TS)) * (u - u_e);
+        area += 0.5 * (TS + envelope(u, u_e, TS, ell)) * (u - u_e);
       else if (shape == Softening::BILINEAR)
         area += 0.5 * TS * (1.0 + knee_force) * (u_k - u_e) +
-            0.5 * (TS * knee_force + envelope(u, u_e, TS)) * (u - u_k);
+            0.5 * (TS * knee_force + envelope(u, u_e, TS, ell)) * (u - u_k);
       else
-        area += TS * zeta * u_e * (1.0 - std::exp(-(u - u_e) / (zeta * u_e)));
+        area += TS * zeta * ell * (1.0 - std::exp(-(u - u_e) / (zeta * ell)));
     }
     if (u_max >= u_r) return area;
-    return area - 0.5 * envelope(u_max, u_e, TS) * u_max;
+    return area - 0.5 * envelope(u_max, u_e, TS, ell) * u_max;
   }
 
   // Energy per link dissipated from onset to rupture, the link's fracture work, 0.5 TS u_e plus
   // the area under the softening branch
-  double fracture_work(double Kn, double TS) const
+  double fracture_work(double Kn, double TS, double TS_static = 0.0) const
   {
-    return dissipation(rupture_ratio() * TS / Kn, Kn, TS);
+    const double u_e = TS / Kn;
+    return dissipation(rupture_extension(u_e, length(u_e, TS, TS_static)), Kn, TS, TS_static);
   }
 };
 
@@ -372,10 +421,11 @@ struct ShearCap {
 
   // the damage that lowers the cohesion of a link in state st: 0 unless damage_coupled and
   // softening; the softening damage D or, with secant, the secant damage D_s
-  double damage(const NormalLaw &law, const LinkNormalState &st, double Kn) const
+  double damage(const NormalLaw &law, const LinkNormalState &st, double Kn,
+                double TS_static = 0.0) const
   {
     if (!damage_coupled || !st.softening) return 0.0;
-    return secant ? law.secant_damage(st, Kn) : law.damage(st, Kn);
+    return secant ? law.secant_damage(st, Kn, TS_static) : law.damage(st, Kn, TS_static);
   }
 
   // The cap that the shear law needs for a trial force of squared magnitude trial2: cap(),

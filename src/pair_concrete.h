@@ -2,8 +2,9 @@
    concrete-dem: pair_style concrete, cohesive links and contacts of the discrete element
    model of concrete of Hentz, Donze and Daudeville (2004).
 
-   A thin adapter: parsing and validation, link creation, per-link state through
-   FixConcreteLinks, tallies. The force laws are in concrete_law.h.
+   A thin adapter: parsing and validation (pair_concrete_settings.cpp), link creation, per-link
+   state through FixConcreteLinks, the link loop and its tallies, the time step
+   (pair_concrete.cpp). The force laws are in concrete_law.h.
 ------------------------------------------------------------------------- */
 
 #ifdef PAIR_CLASS
@@ -64,17 +65,20 @@ class PairConcrete : public Pair {
   // and the options of the link law beyond the paper (softening 0 linear, 1 exponential,
   // 2 bilinear with knee_force and knee_zeta;
   // cohesion_damage, reclose 0|1; sigma_sat in Pa, 0: off; slip_zeta, the rolling and
-  // twisting resistance's beta and eta, 0: off) and the conditions of the
+  // twisting resistance's beta and eta, 0: off; fracture_exponent, what a rate law does to
+  // the softening lengths, 2 the paper's) and the conditions of the
   // calibration the values come from (gamma, shear_rupture, rotation: < 0 not stated;
   // links_per_element: 0 not stated)
   struct Coeffs {
     double E, nu, alpha, beta, chi, T, c, phi_i, phi_c, zeta;
     double softening, cohesion_damage, reclose, sigma_sat, knee_force, knee_zeta;
     double slip_zeta, rolling_beta, rolling_eta, twisting_beta, twisting_eta;
+    double fracture_exponent;
     double gamma, shear_rupture, rotation, links_per_element;
   };
 
  protected:
+  enum RateKind { RATE_NONE, RATE_CEB, RATE_MALVAR, RATE_HENTZ };
   double gamma;                 // interaction range (Eq. 1)
   int links_setup;              // 1: create links at the setup of the next run
   int rate_kind;                // NONE, CEB, MALVAR, HENTZ

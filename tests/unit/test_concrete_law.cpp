@@ -553,3 +553,65 @@ TEST(MomentLaw, TheRollingMomentTurnsWithThePair)
   EXPECT_FALSE((MomentLaw{}.active()));
   EXPECT_TRUE((MomentLaw{0.0, 0.0, 1.0, 1.0}.active()));
 }
+
+// fracture_exponent M: a link rated by DIF at onset keeps the static softening lengths times
+// DIF^(M - 1), so the energy of its softening branch grows as DIF^M (closed forms)
+TEST(RatedSoftening, LengthsAndFractureWorkScaleAsDifToTheExponent)
+{
+  const double Kn = 2.0e8, TSs = 1.0e3, dif = 4.0, TS = dif * TSs;
+  const double u_es = TSs / Kn, u_e = TS / Kn;    // static and rated onset extensions
+  for (const double M : {2.0, 1.0, 0.5, 0.0}) {
+    // linear, zeta 3: u_r - u_e = 3 u_es DIF^(M - 1)
+    const NormalLaw linear{Softening::LINEAR, 3.0, 0.0, 0.0, M};
+    const double soft = 3.0 * u_es * std::pow(dif, M - 1.0);
+    LinkNormalState st;
+    EXPECT_DOUBLE_EQ(linear.force(0.5 * u_e, Kn, TS, st, TSs), 0.5 * TS);
+    EXPECT_NEAR(linear.force(u_e + 0.5 * soft, Kn, TS, st, TSs), 0.5 * TS, 1e-9 * TS);
+    EXPECT_FALSE(st.broken);
+    EXPECT_NEAR(linear.damage(st, Kn, TSs), 0.5, 1e-12);
+    EXPECT_EQ(linear.force(u_e + soft * (1.0 + 1e-9), Kn, TS, st, TSs), 0.0);
+    EXPECT_TRUE(st.broken);
+    // fracture work: the elastic triangle (DIF^2) plus the softening triangle (DIF^M)
+    const double branch = 0.5 * TSs * 3.0 * u_es;    // static branch energy
+    EXPECT_NEAR(linear.fracture_work(Kn, TS, TSs), 0.5 * TS * u_e + branch * std::pow(dif, M),
+                1e-9 * TS * u_e);
+    // the dissipation along the way is the quadrature of the envelope
+    for (const double x : {0.25, 0.5, 0.9}) {
+      const double u = u_e + x * soft;
+      const double N_env = TS * (1.0 - x);
+      const double area = 0.5 * TS * u_e + 0.5 * (TS + N_env) * (u - u_e);
+      EXPECT_NEAR(linear.dissipation(u, Kn, TS, TSs), area - 0.5 * N_env * u, 1e-9 * TS * u_e);
+    }
+    // bilinear, knee 0.25 T S at 2 lengths, rupture at 30 lengths
+    const NormalLaw bilinear{Softening::BILINEAR, 30.0, 0.25, 2.0, M};
+    const double ell = u_es * std::pow(dif, M - 1.0);
+    const double work = 0.5 * TS * u_e + 0.5 * TS * 1.25 * 2.0 * ell + 0.5 * 0.25 * TS * 28.0 * ell;
+    EXPECT_NEAR(bilinear.fracture_work(Kn, TS, TSs), work, 1e-9 * TS * u_e);
+    LinkNormalState sb;
+    bilinear.force(u_e, Kn, TS, sb, TSs);
+    EXPECT_NEAR(bilinear.force(u_e + 2.0 * ell, Kn, TS, sb, TSs), 0.25 * TS, 1e-9 * TS);
+    // exponential: decay length zeta ell, branch energy TS zeta ell (1 - EXP_RESIDUAL)
+    const NormalLaw exponential{Softening::EXPONENTIAL, 5.0, 0.0, 0.0, M};
+    EXPECT_NEAR(exponential.fracture_work(Kn, TS, TSs),
+                0.5 * TS * u_e + TS * 5.0 * ell * (1.0 - EXP_RESIDUAL), 1e-9 * TS * u_e);
+  }
+}
+
+TEST(RatedSoftening, PaperLawAndStaticLinksUnchanged)
+{
+  const double Kn = 2.0e8, TS = 1.0e3, u_e = TS / Kn;
+  // M = 1 at DIF = 1 (or without a static strength) is the paper's law bit for bit
+  const NormalLaw paper{Softening::BILINEAR, 30.0, 0.25, 2.0};
+  const NormalLaw opening{Softening::BILINEAR, 30.0, 0.25, 2.0, 1.0};
+  for (const double x : {1.0, 1.5, 3.0, 10.0, 30.9}) {
+    LinkNormalState a, b, c;
+    const double Na = paper.force(x * u_e, Kn, TS, a);
+    EXPECT_EQ(Na, opening.force(x * u_e, Kn, TS, b, TS));
+    EXPECT_EQ(Na, opening.force(x * u_e, Kn, TS, c));
+    EXPECT_EQ(paper.dissipation(x * u_e, Kn, TS), opening.dissipation(x * u_e, Kn, TS, TS));
+  }
+  // M = 2 ignores the static strength: every length scales with the rated u_e
+  LinkNormalState a, b;
+  EXPECT_EQ(paper.force(3.0 * 4.0 * u_e, Kn, 4.0 * TS, a),
+            paper.force(3.0 * 4.0 * u_e, Kn, 4.0 * TS, b, TS));
+}
