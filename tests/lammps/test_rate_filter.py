@@ -160,3 +160,47 @@ def test_hold_at_80_percent_relaxes_the_strength_over_tau(tmp_path, law, tau):
         # onset where T S DIF(edot_f) first falls below the held force
         assert strength == pytest.approx(n_held_force, rel=2e-3)
         assert strength <= n_held_force
+
+
+FRACTURE_DECK = TWO_ELEMENTS + """pair_style concrete gamma 1.5 rate malvar sigma_cs 60e6 tau 0
+pair_coeff * * E 30e9 nu 0.2 alpha 3 beta 2 chi 1 T 2.8e6 c 10e6 phi_i 30 phi_c 20 zeta 2 &
+           fracture_exponent ${m}
+neighbor 0.5e-3 bin
+timestep ${dt}
+group two id 2
+fix mv two move linear ${v0} 0 0
+compute links all pair concrete
+compute strength all link/local strength
+compute onset all reduce max c_strength inputs local
+variable dx equal x[2]-x[1]
+thermo_style custom step time v_dx c_links[3] c_links[4] c_onset c_links[7]
+thermo_modify format float %.16g
+thermo 1
+run ${n}
+"""
+
+
+@pytest.mark.parametrize("m", [2.0, 1.0, 0.0])
+def test_a_rated_link_opens_as_its_fracture_exponent_says(tmp_path, m):
+    """fracture_exponent M (doc/pair_concrete.md): a link whose onset strength a rate law
+    raised to DIF T S breaks at u_e + zeta u_e,s DIF^(M - 1), with u_e = DIF T S / Kn and
+    u_e,s = T S / Kn, and has then dissipated 0.5 DIF T S (u_e + zeta u_e,s DIF^(M - 1)), the
+    energy of its linear law (compute pair concrete's damage energy)."""
+    v0 = 10.0 * D0    # 10 1/s: Malvar's DIF of 60 MPa about 2.9
+    dt = 2e-9
+    n = int(1.2 * (3.0 * 3.0 * TS / KN) / (v0 * dt))
+    run_deck(FRACTURE_DECK, tmp_path, variables={"d0": D0, "dt": dt, "v0": v0, "m": m, "n": n})
+    (run,) = read_thermo(tmp_path / "log.lammps")
+    broken = run["c_links[3]"] > 0
+    assert broken.any(), "the link never broke"
+    k = int(np.argmax(broken))
+    softening = run["c_links[4]"]
+    ts = run["c_onset"][k - 1]
+    dif = ts / TS
+    assert dif > 2.5
+    u_e, u_es = ts / KN, TS / KN
+    u_r = u_e + 2.0 * u_es * dif ** (m - 1.0)
+    # the extension of the step of rupture and of the step before bracket u_r
+    assert run["v_dx"][k - 1] - D0 < u_r <= run["v_dx"][k] - D0 + 1e-15
+    assert run["c_links[7]"][k] == pytest.approx(0.5 * ts * u_r, rel=1e-9)
+    assert softening[:k].max() == 1    # the link softened before it broke

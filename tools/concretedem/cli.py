@@ -8,6 +8,8 @@
     cdem signals gauges.txt --bar-E ...        SHPB gauge records to face forces, platen tables
     cdem shpb ms2b_inertia ms5b_inertia        SHPB runs of in.shpb: curves, DIF, damage, table
     cdem spall BE16-rate --table results       spalling runs: rupture planes, Z_c, V_e, stress
+    cdem dynamic --data ... --rates 1,10,100   homogeneous dynamic test: the assembly's DIF
+    cdem triaxial --data ... --fractions 0,0.1 confined compression: the slope k
     cdem SUBCOMMAND --help                     every option, with its meaning and default
 
 Also `python3 -m concretedem ...` with tools/ on PYTHONPATH.
@@ -34,6 +36,8 @@ SUBCOMMANDS = [
     "concretedem.shpb_signals",
     "concretedem.commands.shpb",
     "concretedem.commands.spall",
+    "concretedem.commands.dynamic",
+    "concretedem.commands.triaxial",
 ]
 
 
