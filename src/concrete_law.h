@@ -467,6 +467,31 @@ struct SlipSoftening {
   }
 };
 
+// Crushing (an option beyond the paper: a compressive strength of the links with plastic
+// compaction). A link whose compressive force -N reaches its yield force
+// F_y = C S + h Kn (-u_p) compacts plastically: its compaction u_p <= 0 shortens its rest
+// length, and the whole normal law (elastic branch, tensile strength and softening) acts on the
+// extension u - u_p from then on. C = 0 is the paper's link, elastic in compression without
+// limit; h >= 0 is the hardening of the yield force over Kn (0: perfectly plastic).
+struct Crushing {
+  double strength = 0.0;     // C (Pa)
+  double hardening = 0.0;    // h
+
+  bool active() const { return strength > 0.0; }
+
+  // the compaction after a step at extension u (D - D0) from the compaction u_p before: the
+  // return of the elastic trial force Kn (u - u_p) to the yield force, the energy of the
+  // plastic compaction added to dissipated (the yield force integrated over its growth)
+  double compact(double u, double u_p, double Kn, double S, double &dissipated) const
+  {
+    const double CS = strength * S;
+    if (!(Kn * (u - u_p) < -(CS - hardening * Kn * u_p))) return u_p;
+    const double u_p_new = (u + CS / Kn) / (1.0 + hardening);
+    dissipated += CS * (u_p - u_p_new) + 0.5 * hardening * Kn * (u_p_new * u_p_new - u_p * u_p);
+    return u_p_new;
+  }
+};
+
 // Damages of one cohesion combined: c (1 - D) (1 - D_slip) = c (1 - combined_damage).
 constexpr double combined_damage(double D, double D_slip)
 {

@@ -62,8 +62,8 @@ class FixConcreteLinks : public Fix {
   // energies (damage, friction), extra doubles per slot
   static constexpr int NATOM = 6;
   // the extra state of a slot, when an option of the law needs it (set_slot_extra): the
-  // rolling moment (3), the twisting moment, the plastic slip
-  enum { X_ROLL = 0, X_TWIST = 3, X_SLIP = 4, NX = 5 };
+  // rolling moment (3), the twisting moment, the plastic slip, the crushing compaction
+  enum { X_ROLL = 0, X_TWIST = 3, X_SLIP = 4, X_CRUSH = 5, NX = 6 };
 
   FixConcreteLinks(class LAMMPS *, int, char **);
   ~FixConcreteLinks() override;

@@ -234,7 +234,7 @@ void PairConcrete::init_style()
                    "Pair style concrete: rolling_beta {} / twisting_beta {} (atom types {} {}) "
                    "resist the relative rotation of elements: they need 'rotation yes'",
                    c.rolling_beta, c.twisting_beta, i, j);
-      if (moments || c.slip_zeta > 0.0) slot_extra = FixConcreteLinks::NX;
+      if (moments || c.slip_zeta > 0.0 || c.crush_strength > 0.0) slot_extra = FixConcreteLinks::NX;
     }
   }
   links->set_slot_extra(slot_extra);
@@ -271,6 +271,7 @@ double PairConcrete::init_one(int i, int j)
     reclose.assign(nlaw, 0);
     slip_law.assign(nlaw, SlipSoftening());
     moment_law.assign(nlaw, MomentLaw());
+    crushing.assign(nlaw, Crushing());
     pair_law.assign(nlaw, PairLaw());
   }
   const Softening shape = c.softening > 1.5
@@ -285,11 +286,17 @@ double PairConcrete::init_one(int i, int j)
     reclose[m] = c.reclose > 0.5;
     slip_law[m] = SlipSoftening{c.slip_zeta};
     moment_law[m] = MomentLaw{c.rolling_beta, c.rolling_eta, c.twisting_beta, c.twisting_eta};
+    crushing[m] = Crushing{c.crush_strength, c.crush_hardening};
     const bool plain_cap = !(c.sigma_sat > 0.0);
-    pair_law[m] = PairLaw{kn_scale,  r,
-                          c.T,       c.c,
-                          tan_phi_i, tan_phi_c,
-                          plain_cap, plain_cap && !slip_law[m].active() && !moment_law[m].active()};
+    pair_law[m] = PairLaw{
+        kn_scale,
+        r,
+        c.T,
+        c.c,
+        tan_phi_i,
+        tan_phi_c,
+        plain_cap,
+        plain_cap && !slip_law[m].active() && !moment_law[m].active() && !crushing[m].active()};
   }
 
   // the communication cutoff must hold the longest link: its partner must be a ghost atom
@@ -708,9 +715,17 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       if (state == FixConcreteLinks::INTACT || state == FixConcreteLinks::SOFTENING) {
         const double Kn = pl.kn_scale * S / l.d0;
         const double Ks = pl.ratio * Kn;
-        const double u = D - l.d0;
+        double u = D - l.d0;
         const double TS = pl.T * S;
         st.softening = state == FixConcreteLinks::SOFTENING;
+        // crushing: the law acts on the extension from the compacted rest length
+        double dissipated_crushing = 0.0;
+        const Crushing &crush = crushing[law];
+        if (crush.active()) {
+          double &u_p = xs[FixConcreteLinks::X_CRUSH];
+          if (advance) u_p = crush.compact(u, u_p, Kn, S, dissipated_crushing);
+          u -= u_p;
+        }
         // the rate law sets the strength until onset; then the branch is frozen (Section 5)
         double dif = 1.0;
         if (RATE) {
@@ -733,6 +748,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
             dissipated_damage = normal.dissipation(st.u_max, Kn, st.strength, TS) -
                 normal.dissipation(u_max_before, Kn, strength_before, TS);
         }
+        dissipated_damage += dissipated_crushing;
         Ks_now = Ks;
         if (st.broken) {
           // tensile rupture: the shear spring lets go
@@ -1230,15 +1246,20 @@ void PairConcrete::link_view(int i, int k, LinkView &view)
   const double rsum = radius[i] + radius[j];
   if (l.state == FixConcreteLinks::INTACT || l.state == FixConcreteLinks::SOFTENING)
     view.Kn = pl.kn_scale * S / l.d0;
+  // the extension from the rest length, compacted by crushing
+  const double *xs = links->extras_of(i);
+  const double u_p =
+      crushing[law].active() && xs ? xs[k * links->slot_extra + FixConcreteLinks::X_CRUSH] : 0.0;
   if (l.state == FixConcreteLinks::INTACT) {
     // after compute() an intact link is below its strength: elastic
-    view.N = pl.kn_scale * S / l.d0 * (view.D - l.d0);
+    view.N = pl.kn_scale * S / l.d0 * (view.D - l.d0 - u_p);
   } else if (l.state == FixConcreteLinks::SOFTENING) {
     LinkNormalState st;    // a copy: the stored state does not change
     st.u_max = l.umax;
     st.strength = l.strength;
     st.softening = true;
-    view.N = normal_law[law].force(view.D - l.d0, pl.kn_scale * S / l.d0, l.strength, st, pl.T * S);
+    view.N = normal_law[law].force(view.D - l.d0 - u_p, pl.kn_scale * S / l.d0, l.strength, st,
+                                   pl.T * S);
   } else {
     const bool was_linked = l.state == FixConcreteLinks::BROKEN;
     const double Dref = contact_reference_distance(rsum, was_linked, l.d0, reclose[law]);

@@ -66,14 +66,15 @@ class PairConcrete : public Pair {
   // 2 bilinear with knee_force and knee_zeta;
   // cohesion_damage, reclose 0|1; sigma_sat in Pa, 0: off; slip_zeta, the rolling and
   // twisting resistance's beta and eta, 0: off; fracture_exponent, what a rate law does to
-  // the softening lengths, 2 the paper's) and the conditions of the
+  // the softening lengths, 2 the paper's; crush_strength in Pa, 0: off, and crush_hardening)
+  // and the conditions of the
   // calibration the values come from (gamma, shear_rupture, rotation: < 0 not stated;
   // links_per_element: 0 not stated)
   struct Coeffs {
     double E, nu, alpha, beta, chi, T, c, phi_i, phi_c, zeta;
     double softening, cohesion_damage, reclose, sigma_sat, knee_force, knee_zeta;
     double slip_zeta, rolling_beta, rolling_eta, twisting_beta, twisting_eta;
-    double fracture_exponent;
+    double fracture_exponent, crush_strength, crush_hardening;
     double gamma, shear_rupture, rotation, links_per_element;
   };
 
@@ -100,7 +101,7 @@ class PairConcrete : public Pair {
   struct PairLaw {
     double kn_scale, ratio, T, c, tan_phi_i, tan_phi_c;
     bool plain_cap;    // an intact link's shear cap is the paper's (no sigma_sat)
-    bool plain;        // and neither slip softening nor moments: the elastic path of eval
+    bool plain;        // and neither slip softening, moments nor crushing: the elastic path
   };
   std::vector<PairLaw> pair_law;
   // the sub-models of the law per type pair, [i * (ntypes + 1) + j], set by init_one
@@ -109,6 +110,7 @@ class PairConcrete : public Pair {
   std::vector<char> reclose;
   std::vector<ConcreteDEM::SlipSoftening> slip_law;
   std::vector<ConcreteDEM::MomentLaw> moment_law;
+  std::vector<ConcreteDEM::Crushing> crushing;
   int ntypes1;    // ntypes + 1
 
   int rotation;          // 1: spin terms in the contact-point velocity, torques

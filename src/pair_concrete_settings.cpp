@@ -241,6 +241,8 @@ void PairConcrete::coeff(int narg, char **arg)
                                 &c.twisting_beta,
                                 &c.twisting_eta,
                                 &c.fracture_exponent,
+                                &c.crush_strength,
+                                &c.crush_hardening,
                                 &c.gamma,
                                 &c.shear_rupture,
                                 &c.rotation,
@@ -313,6 +315,17 @@ void PairConcrete::check_coeffs(const Coeffs &c, const std::string &where)
                "Pair style concrete ({}): fracture_exponent = {} must lie in [0, 2] (2: the "
                "paper's softening lengths, 1: the static rupture opening)",
                where, c.fracture_exponent);
+  if (c.crush_strength < 0.0)
+    error->all(FLERR, "Pair style concrete ({}): crush_strength = {} must be >= 0 (Pa; 0: off)",
+               where, c.crush_strength);
+  if (c.crush_hardening < 0.0)
+    error->all(FLERR, "Pair style concrete ({}): crush_hardening = {} must be >= 0", where,
+               c.crush_hardening);
+  if (c.crush_hardening > 0.0 && c.crush_strength <= 0.0)
+    error->all(FLERR,
+               "Pair style concrete ({}): crush_hardening = {} without crush_strength: the "
+               "hardening of the crushing needs its strength (> 0, Pa)",
+               where, c.crush_hardening);
   if (c.gamma >= 0.0 && c.gamma < 1.0)
     error->all(FLERR, "Pair style concrete ({}): gamma = {} must be >= 1", where, c.gamma);
   if (c.links_per_element < 0.0)

@@ -615,3 +615,41 @@ TEST(RatedSoftening, PaperLawAndStaticLinksUnchanged)
   EXPECT_EQ(paper.force(3.0 * 4.0 * u_e, Kn, 4.0 * TS, a),
             paper.force(3.0 * 4.0 * u_e, Kn, 4.0 * TS, b, TS));
 }
+
+// crushing C, hardening h: a link compressed past C S compacts, its yield force C S - h Kn u_p,
+// the plastic work the area under the yield force
+TEST(Crushing, CompactsAtTheYieldForceAndDissipatesItsWork)
+{
+  const double Kn = 2.0e8, S = 1.0e-5, C = 40.0e6, CS = C * S;    // C S = 400 N
+  const Crushing off{};
+  double w = 0.0;
+  EXPECT_FALSE(off.active());
+  const Crushing plastic{C, 0.0};
+  EXPECT_TRUE(plastic.active());
+  // below the yield force: no compaction
+  EXPECT_EQ(plastic.compact(-0.5 * CS / Kn, 0.0, Kn, S, w), 0.0);
+  EXPECT_EQ(w, 0.0);
+  // perfectly plastic: u - u_p stays at -C S / Kn, the work C S |du_p|
+  const double u1 = -3.0 * CS / Kn;
+  double up = plastic.compact(u1, 0.0, Kn, S, w);
+  EXPECT_NEAR(up, u1 + CS / Kn, 1e-15);
+  EXPECT_NEAR(Kn * (u1 - up), -CS, 1e-9);
+  EXPECT_NEAR(w, CS * 2.0 * CS / Kn, 1e-12);
+  // unloading and reloading below the yield force: the compaction stays
+  EXPECT_EQ(plastic.compact(u1 + 0.5 * CS / Kn, up, Kn, S, w), up);
+  EXPECT_EQ(plastic.compact(0.0, up, Kn, S, w), up);
+  // hardening h = 1: yield force C S - Kn u_p, u_p = (u + C S / Kn) / 2
+  const Crushing hard{C, 1.0};
+  double wh = 0.0;
+  const double uph = hard.compact(u1, 0.0, Kn, S, wh);
+  EXPECT_NEAR(uph, 0.5 * (u1 + CS / Kn), 1e-15);
+  EXPECT_NEAR(-Kn * (u1 - uph), CS - Kn * uph, 1e-9);
+  // the work: the trapezoid of the yield force from C S to C S - Kn u_p over -u_p
+  EXPECT_NEAR(wh, -uph * (CS + 0.5 * (-Kn * uph)), 1e-12);
+  // in two steps the same compaction and work (path independent on loading)
+  double w2 = 0.0;
+  const double half = hard.compact(0.5 * (u1 + uph * 0 - CS / Kn), 0.0, Kn, S, w2);
+  const double full = hard.compact(u1, half, Kn, S, w2);
+  EXPECT_NEAR(full, uph, 1e-15);
+  EXPECT_NEAR(w2, wh, 1e-12);
+}
