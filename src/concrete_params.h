@@ -32,7 +32,10 @@ enum class ParameterKind { NUMBER, YES_NO, SOFTENING, COHESION_DAMAGE };
 // A keyword of a material. The first ten are the paper's coefficients and must be given; the
 // options of the link law beyond the paper default to the paper's model; the conditions of a
 // calibration (gamma, shear_rupture, rotation, links_per_element) default to "not stated"
-// (fallback below zero, or zero for links_per_element) and are checked by the pair style.
+// (fallback below zero, or zero for links_per_element) and are checked by the pair style;
+// so do the constants of a calibrated local rate law of Eq. 11's form (rate_delta,
+// rate_edot_s, rate_edot_t: zero when not stated), which "pair_style concrete ... rate file"
+// uses.
 struct ParameterKeyword {
   const char *name;
   bool required;
@@ -70,6 +73,9 @@ enum ParameterIndex {
   P_SHEAR_RUPTURE,
   P_ROTATION,
   P_LINKS_PER_ELEMENT,
+  P_RATE_DELTA,
+  P_RATE_EDOT_S,
+  P_RATE_EDOT_T,
   NPARAMETERS
 };
 // the first optional keyword
@@ -107,6 +113,9 @@ inline const std::array<ParameterKeyword, NPARAMETERS> &parameter_table()
       {"shear_rupture", false, -1.0, K::YES_NO},
       {"rotation", false, -1.0, K::YES_NO},
       {"links_per_element", false, 0.0, K::NUMBER},
+      {"rate_delta", false, 0.0, K::NUMBER},
+      {"rate_edot_s", false, 0.0, K::NUMBER},
+      {"rate_edot_t", false, 0.0, K::NUMBER},
   }};
   return table;
 }

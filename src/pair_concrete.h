@@ -76,10 +76,12 @@ class PairConcrete : public Pair {
     double slip_zeta, rolling_beta, rolling_eta, twisting_beta, twisting_eta;
     double fracture_exponent, crush_strength, crush_hardening;
     double gamma, shear_rupture, rotation, links_per_element;
+    double rate_delta, rate_edot_s, rate_edot_t;
   };
 
  protected:
-  enum RateKind { RATE_NONE, RATE_CEB, RATE_MALVAR, RATE_HENTZ };
+  // RATE_FILE: the constants of Eq. 11's form that the parameter file states (set in init)
+  enum RateKind { RATE_NONE, RATE_CEB, RATE_MALVAR, RATE_HENTZ, RATE_FILE };
   double gamma;                 // interaction range (Eq. 1)
   int links_setup;              // 1: create links at the setup of the next run
   int rate_kind;                // NONE, CEB, MALVAR, HENTZ

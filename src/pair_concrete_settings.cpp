@@ -110,8 +110,12 @@ void PairConcrete::settings(int narg, char **arg)
         rate_args[0] = 1.0 / 38.0;
         rate_args[1] = 5.0e-6;
         rate_args[2] = 1.0;
+      } else if (kind == "file") {
+        rate_kind = RATE_FILE;    // the constants come with pair_coeff (apply_conditions)
+        rate_args[0] = rate_args[1] = rate_args[2] = 0.0;
       } else {
-        error->all(FLERR, "Pair style concrete: unknown rate law '{}' (none, ceb, malvar, hentz)",
+        error->all(FLERR,
+                   "Pair style concrete: unknown rate law '{}' (none, ceb, malvar, hentz, file)",
                    kind);
       }
       // options of every rate law: the strain-rate filter and the rated cohesion
@@ -181,6 +185,10 @@ void PairConcrete::set_rate_law()
     case RATE_HENTZ:
       rate = RateLaw::hentz(rate_args[0], rate_args[1], rate_args[2]);
       break;
+    case RATE_FILE:    // Eq. 11's form with the file's constants, once they are known
+      rate = rate_args[1] > 0.0 ? RateLaw::hentz(rate_args[0], rate_args[1], rate_args[2])
+                                : RateLaw();
+      break;
     default:
       rate = RateLaw();
   }
@@ -246,7 +254,10 @@ void PairConcrete::coeff(int narg, char **arg)
                                 &c.gamma,
                                 &c.shear_rupture,
                                 &c.rotation,
-                                &c.links_per_element};
+                                &c.links_per_element,
+                                &c.rate_delta,
+                                &c.rate_edot_s,
+                                &c.rate_edot_t};
   for (int k = 0; k < NPARAMETERS; k++) *field[k] = p.value[k];
   check_coeffs(c, where);
   coeff_source = where;
@@ -328,6 +339,20 @@ void PairConcrete::check_coeffs(const Coeffs &c, const std::string &where)
                where, c.crush_hardening);
   if (c.gamma >= 0.0 && c.gamma < 1.0)
     error->all(FLERR, "Pair style concrete ({}): gamma = {} must be >= 1", where, c.gamma);
+  const double rate_values[3] = {c.rate_delta, c.rate_edot_s, c.rate_edot_t};
+  const int rate_stated = (c.rate_delta != 0.0) + (c.rate_edot_s != 0.0) + (c.rate_edot_t != 0.0);
+  if (rate_stated != 0 && rate_stated != 3)
+    error->all(FLERR,
+               "Pair style concrete ({}): rate_delta = {}, rate_edot_s = {}, rate_edot_t = {}: "
+               "a rate law needs all three (or none)",
+               where, rate_values[0], rate_values[1], rate_values[2]);
+  if (rate_stated == 3 &&
+      (c.rate_delta <= 0.0 || c.rate_delta >= 1.0 / 3.0 || c.rate_edot_s <= 0.0 ||
+       c.rate_edot_t <= c.rate_edot_s))
+    error->all(FLERR,
+               "Pair style concrete ({}): rate_delta = {} must lie in (0, 1/3) and "
+               "0 < rate_edot_s = {} < rate_edot_t = {}",
+               where, c.rate_delta, c.rate_edot_s, c.rate_edot_t);
   if (c.links_per_element < 0.0)
     error->all(FLERR, "Pair style concrete ({}): links_per_element = {} must be > 0", where,
                c.links_per_element);
@@ -385,6 +410,33 @@ void PairConcrete::apply_conditions()
     if (!rotation_given && rotation != want && comm->me == 0)
       utils::logmesg(lmp, "pair concrete: rotation {} (from {})\n", want ? "yes" : "no", src);
     rotation = want;
+  }
+
+  // the calibrated local rate law a file states: "rate file" takes its constants
+  double law[3] = {0.0, 0.0, 0.0};
+  for (int i = 1; i <= atom->ntypes; i++) {
+    for (int j = i; j <= atom->ntypes; j++) {
+      if (!setflag[i][j]) continue;
+      const Coeffs &c = coeffs[i][j];
+      if (c.rate_edot_s <= 0.0) continue;
+      const double here[3] = {c.rate_delta, c.rate_edot_s, c.rate_edot_t};
+      if (law[1] > 0.0 && (law[0] != here[0] || law[1] != here[1] || law[2] != here[2]))
+        error->all(FLERR,
+                   "Pair style concrete: the coefficients of atom types {} {} state another "
+                   "rate law (rate_delta {}, rate_edot_s {}, rate_edot_t {}) than another type "
+                   "pair: one pair style cannot use both",
+                   i, j, here[0], here[1], here[2]);
+      for (int m = 0; m < 3; m++) law[m] = here[m];
+    }
+  }
+  if (rate_kind == RATE_FILE) {
+    if (law[1] <= 0.0)
+      error->all(FLERR,
+                 "Pair style concrete: 'rate file' but {} states no rate law (rate_delta, "
+                 "rate_edot_s, rate_edot_t; tools/calibrate.py --rate calibrates one)",
+                 src);
+    for (int m = 0; m < 3; m++) rate_args[m] = law[m];
+    set_rate_law();
   }
 }
 

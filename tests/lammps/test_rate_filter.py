@@ -204,3 +204,54 @@ def test_a_rated_link_opens_as_its_fracture_exponent_says(tmp_path, m):
     assert run["v_dx"][k - 1] - D0 < u_r <= run["v_dx"][k] - D0 + 1e-15
     assert run["c_links[7]"][k] == pytest.approx(0.5 * ts * u_r, rel=1e-9)
     assert softening[:k].max() == 1    # the link softened before it broke
+
+
+def test_rate_file_takes_the_constants_the_parameter_file_states(tmp_path):
+    """`rate file` is Eq. 11's form with the file's rate_delta, rate_edot_s, rate_edot_t: the
+    same run as `rate hentz` with those constants given on the pair_style line, bit for bit,
+    with the onset strength of those constants' closed form."""
+    import functools
+
+    from closed_form import dif_hentz
+    law = functools.partial(dif_hentz, delta=0.05, edot_s=2e-6, edot_t=1.0)
+    ts = onset_strength_steady(law)
+    dt = ts / KN / V0 / 2000.0
+    coeffs = "E 30e9 nu 0.2 alpha 3 beta 2 chi 1 T 2.8e6 c 10e6 phi_i 30 phi_c 20 zeta 2"
+    words = coeffs.split()
+    (tmp_path / "file").mkdir()
+    (tmp_path / "file" / "m.concrete").write_text(
+        "".join(f"{k} {v}\n" for k, v in zip(words[::2], words[1::2]))
+        + "rate_delta 0.05\nrate_edot_s 2e-6\nrate_edot_t 1\n")
+    runs = {}
+    for name, style, coeff_line in (
+            ("file", "rate file tau 0", "pair_coeff * * m.concrete"),
+            ("hentz", "rate hentz delta 0.05 edot_s 2e-6 edot_t 1 tau 0",
+             f"pair_coeff * * {coeffs}")):
+        deck = DECK.replace("rate {law} tau {tau}", style)
+        deck = deck.replace(f"pair_coeff * * {coeffs}", coeff_line)
+        run_deck(deck, tmp_path / name, variables={"d0": D0, "dt": dt, "v0": V0, "noise": 0.0,
+                                                  "nhold": 2410, "n": 2400})
+        (runs[name],) = read_thermo(tmp_path / name / "log.lammps")
+    assert runs["file"]["c_links[4]"].max() == 1    # the link reached its rated strength
+    np.testing.assert_array_equal(runs["file"]["c_onset"], runs["hentz"]["c_onset"])
+    np.testing.assert_array_equal(runs["file"]["c_seen"], runs["hentz"]["c_seen"])
+    assert runs["file"]["c_onset"][-1] == pytest.approx(ts, rel=0.01)
+    # not the paper's constants
+    assert abs(ts / onset_strength_steady(RATE_LAWS["hentz"][1]) - 1.0) > 0.05
+
+
+@pytest.mark.parametrize("lines, message", [
+    ("", "'rate file' but m.concrete states no rate law"),
+    ("rate_delta 0.05\n", "a rate law needs all three (or none)"),
+    ("rate_delta 0.5\nrate_edot_s 1e-6\nrate_edot_t 1\n", "rate_delta = 0.5 must lie in (0, 1/3)"),
+])
+def test_rate_file_refuses_a_file_without_a_complete_law(tmp_path, lines, message):
+    from lmprun import LammpsError
+    (tmp_path / "m.concrete").write_text(
+        "E 30e9\nnu 0.2\nalpha 3\nbeta 2\nchi 1\nT 2.8e6\nc 10e6\nphi_i 30\nphi_c 20\nzeta 2\n"
+        + lines)
+    deck = TWO_ELEMENTS + "pair_style concrete gamma 1.5 rate file\npair_coeff * * m.concrete\n" \
+        "timestep 1e-9\nrun 0\n"
+    with pytest.raises(LammpsError) as err:
+        run_deck(deck, tmp_path, variables={"d0": D0})
+    assert message in err.value.log

@@ -20,7 +20,8 @@ LAW_OPTIONS = {"softening": ("linear", "exponential", "bilinear"),
                "crush_strength": None, "crush_hardening": None}
 # conditions of the calibration, checked by the pair style
 CONDITIONS = {"gamma": None, "shear_rupture": ("yes", "no"), "rotation": ("yes", "no"),
-              "links_per_element": None}
+              "links_per_element": None, "rate_delta": None, "rate_edot_s": None,
+              "rate_edot_t": None}
 
 
 def law_options(values):
