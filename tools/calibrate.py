@@ -25,6 +25,9 @@ the axis, axial strain over the inner gauge; --jobs tests at once; progress as i
      the time taken.
 Exit status 0 when E, nu, ft, fc are within their tolerances (5 %, 0.03, 10 %, 10 %), 2 (after
 writing the file, with the misses in its header) when a target is missed.
+
+calibrate.py --rate ... calibrates the local rate law of a calibrated file on the homogeneous
+dynamic test instead (concretedem/rate_calibration.py; calibrate.py --rate --help).
 """
 
 import argparse
@@ -320,6 +323,10 @@ def assembly_density(datafile, volume):
 
 
 def main(argv=None):
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if "--rate" in argv:    # the local rate law on the homogeneous dynamic test
+        from concretedem.rate_calibration import main as rate_main
+        return rate_main([a for a in argv if a != "--rate"])
     p = argparse.ArgumentParser(prog="calibrate.py", description=__doc__,
                                 formatter_class=HelpFormatter)
     p.add_argument("--data", required=True, help="specimen data file (atom_style sphere)")

@@ -136,3 +136,46 @@ def test_impossible_input_stops_with_a_message_before_any_run(tmp_path, args, me
     r = cdem(args[0], *common, *args[1:], cwd=tmp_path)
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert message in r.stderr
+
+
+def test_eq11_form_gives_the_papers_oracle_values_and_meets_at_its_slope_change():
+    from concretedem.rate_calibration import PAPER, eq11_dif
+    # SPEC.md section 5: hentz (defaults) at 1, 10, 100 1/s
+    assert eq11_dif([1.0, 10.0, 100.0], *PAPER) == pytest.approx([1.3788, 2.9705, 6.3998],
+                                                                  abs=1e-4)
+    d, s, t = 0.04, 3e-6, 0.3
+    below, above = eq11_dif([t * (1 - 1e-12), t * (1 + 1e-12)], d, s, t)
+    assert below == pytest.approx(above, rel=1e-9)
+
+
+def test_fit_constants_recovers_a_law_from_its_own_values():
+    from concretedem.rate_calibration import eq11_dif, fit_constants
+    rates = np.array([1.0, 10.0, 35.9, 70.4, 150.0])
+    truth = (0.03, 2e-6, 0.4)
+    fit = fit_constants(rates, eq11_dif(rates, *truth), (1 / 38, 5e-6, 1.0))
+    assert eq11_dif(rates, *fit) == pytest.approx(eq11_dif(rates, *truth), rel=1e-4)
+
+
+def test_next_targets_scale_the_local_law_by_the_shortfall():
+    from concretedem.rate_calibration import PAPER, eq11_dif, next_targets
+    rates = np.array([10.0, 100.0])
+    t = next_targets(rates, PAPER, assembly=[2.0, 4.0], material=[3.0, 6.0])
+    assert t == pytest.approx(1.5 * eq11_dif(rates, *PAPER))
+
+
+def test_written_file_holds_the_constants_the_law_and_one_rate_line(tmp_path):
+    from concretedem.concrete_file import read_parameter_file
+    from concretedem.rate_calibration import write_file
+    src = tmp_path / "a.concrete"
+    src.write_text("# concrete: x\n# units: SI\ngamma 1.5\nlinks_per_element 13\n"
+                   "# options of the link law\nsoftening bilinear\nE 1e9\nnu 0.2\nalpha 3\n"
+                   "beta 4\nchi 6\nT 1e6\nc 2e6\nphi_i 30\nphi_c 20\nzeta 3\n")
+    out = tmp_path / "b.concrete"
+    write_file(src, out, (0.03, 2e-6, 0.4), "fracture_exponent 0", "# rate:      first")
+    write_file(out, out, (0.031, 2e-6, 0.5), "fracture_exponent 1", "# rate:      second")
+    values = read_parameter_file(out)
+    assert values["rate_delta"] == 0.031 and values["rate_edot_t"] == 0.5
+    assert values["fracture_exponent"] == 1.0 and values["softening"] == "bilinear"
+    text = out.read_text()
+    assert text.count("# rate:") == 1 and "# rate:      second" in text
+    assert text.index("# rate:") < text.index("# units:")
