@@ -63,7 +63,7 @@ def test_every_subcommand_is_registered_and_documents_each_option():
     parser = cli.build_parser()
     sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
     assert set(sub.choices) == {"curve", "profile", "map", "links", "vtk", "signals", "shpb", "spall",
-                                  "dynamic", "triaxial"}
+                                  "dynamic", "triaxial", "confinement"}
     assert len(cli.SUBCOMMANDS) == len(sub.choices)
     for name, p in sub.choices.items():
         assert p.formatter_class is cli.HelpFormatter

@@ -179,3 +179,28 @@ def test_written_file_holds_the_constants_the_law_and_one_rate_line(tmp_path):
     text = out.read_text()
     assert text.count("# rate:") == 1 and "# rate:      second" in text
     assert text.index("# rate:") < text.index("# units:")
+
+
+def test_a_variant_changes_only_the_keywords_it_names():
+    from concretedem.confinement_study import variant_law
+    base = {"E": 3e10, "nu": 0.2, "alpha": 4, "beta": 4, "chi": 6, "T": 2e6, "c": 6e6,
+            "phi_i": 30.0, "phi_c": 20.0, "zeta": 30.0, "softening": "bilinear",
+            "reclose": "yes", "rotation": "yes"}
+    after, coeffs, law = variant_law("sat-c-phi_i-20", base)
+    assert after == f"sigma_sat {6e6!r} phi_i 20"
+    assert coeffs["phi_i"] == 20.0 and coeffs["c"] == 6e6 and coeffs["T"] == 2e6
+    assert law == f"softening bilinear reclose yes sigma_sat {6e6!r}"
+    after, coeffs, law = variant_law("reclose-no", base)
+    assert law == "softening bilinear reclose no" and coeffs["phi_i"] == 30.0
+    with pytest.raises(InputError, match="not keyword value pairs"):
+        variant_law("file", base, law="phi_i")
+
+
+def test_the_study_table_replaces_the_marked_table_of_a_page(tmp_path):
+    from concretedem.confinement_study import replace_table
+    page = tmp_path / "p.md"
+    page.write_text("intro\n<!-- t: begin -->\nold\n<!-- t: end -->\nafter\n")
+    replace_table(page, "t", "| new |\n")
+    assert page.read_text() == "intro\n<!-- t: begin -->\n| new |\n<!-- t: end -->\nafter\n"
+    with pytest.raises(InputError, match="markers"):
+        replace_table(page, "other", "x")

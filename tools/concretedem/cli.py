@@ -10,6 +10,7 @@
     cdem spall BE16-rate --table results       spalling runs: rupture planes, Z_c, V_e, stress
     cdem dynamic --data ... --rates 1,10,100   homogeneous dynamic test: the assembly's DIF
     cdem triaxial --data ... --fractions 0,0.1 confined compression: the slope k
+    cdem confinement --variants file,crush-60  the study of k over variants of a file
     cdem SUBCOMMAND --help                     every option, with its meaning and default
 
 Also `python3 -m concretedem ...` with tools/ on PYTHONPATH.
@@ -38,6 +39,7 @@ SUBCOMMANDS = [
     "concretedem.commands.spall",
     "concretedem.commands.dynamic",
     "concretedem.commands.triaxial",
+    "concretedem.commands.confinement",
 ]
 
 
