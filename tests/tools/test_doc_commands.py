@@ -46,6 +46,9 @@ PYTHON_BLOCKS = {
 # placeholders of synopsis blocks -> the values the test parses with (None: the word is left
 # out, e.g. '[options]')
 PLACEHOLDERS = {
+    ("doc/calibration.md", "tools/calibrate.py --rate --data SPECIMEN.data --length L --radius R \\"): {
+        "SPECIMEN.data": "examples/specimens/compression.data", "L": "0.036", "R": "0.018",
+        "potentials/NAME.concrete": "potentials/mine.concrete"},
     ("doc/calibration.md", "tools/calibrate.py --data SPECIMEN.data --length L --radius R \\"): {
         "SPECIMEN.data": "examples/specimens/compression.data", "L": "0.036", "R": "0.018",
         "NAME": "mine", "potentials/NAME.concrete": "potentials/mine.concrete",

@@ -54,6 +54,10 @@ def register(subparsers):
     p.add_argument("--reuse", action="store_true",
                    help="analyse the curve of a rate already run in OUT instead of running it")
     p.add_argument("--out", default="dynamic", help="folder of the results")
+    p.add_argument("--doc", help="a doc page whose marked table (--table-name) is replaced by "
+                                 "the results table")
+    p.add_argument("--table-name", default="dynamic table",
+                   help="the name in the page's '<!-- NAME: begin/end -->' markers")
     p.set_defaults(func=run)
 
 
@@ -119,6 +123,10 @@ def run(args):
             + markdown_table(rows))
     (out / "dynamic.md").write_text(text)
     print(text)
+    if args.doc:
+        from ..confinement_study import replace_table
+        replace_table(args.doc, args.table_name, text)
+        print(f"wrote the table into {args.doc} ({args.table_name})")
     draw(out / "dynamic.png", results, curves, static, fc, laws, args.mode)
     print(f"wrote {out / 'dynamic.md'}, {out / 'dynamic.csv'}, {out / 'dynamic.png'}")
 

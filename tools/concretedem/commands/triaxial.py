@@ -47,6 +47,10 @@ def register(subparsers):
     p.add_argument("--reuse", action="store_true",
                    help="analyse the curve of a pressure already run in OUT instead of running it")
     p.add_argument("--out", default="triaxial", help="folder of the results")
+    p.add_argument("--doc", help="a doc page whose marked table (--table-name) is replaced by "
+                                 "the results table")
+    p.add_argument("--table-name", default="triaxial table",
+                   help="the name in the page's '<!-- NAME: begin/end -->' markers")
     p.set_defaults(func=run)
 
 
@@ -122,6 +126,10 @@ def run(args):
             + markdown_table(rows))
     (out / "triaxial.md").write_text(text)
     print(text)
+    if args.doc:
+        from ..confinement_study import replace_table
+        replace_table(args.doc, args.table_name, text)
+        print(f"wrote the table into {args.doc} ({args.table_name})")
     draw(out / "triaxial.png", results, curves, fc)
     print(f"wrote {out / 'triaxial.md'}, {out / 'triaxial.csv'}, {out / 'triaxial.png'}")
 
