@@ -14,6 +14,8 @@
 #include "pair_concrete.h"
 #include "update.h"
 
+#include <cmath>
+
 #include <algorithm>
 #include <cmath>
 #include <iterator>
@@ -347,11 +349,49 @@ int PlatenBar::side() const
   return bar->end() == BarEnd::input ? -direction : direction;
 }
 
+// a bar narrower than this fraction of the face it loads is warned about
+static constexpr double FACE_TOLERANCE = 0.99;
+
+// a bar narrower than the specimen's face it loads (the elements of the group: their largest
+// distance from the group's axis plus their radius) is a mistake of units or of bar_diameter
+void PlatenBar::check_face_size(int groupbit, int axis)
+{
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask;
+  const int a = (axis + 1) % 3, b = (axis + 2) % 3;
+  double local[3] = {0.0, 0.0, 0.0}, all[3];
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit) {
+      local[0] += x[i][a];
+      local[1] += x[i][b];
+      local[2] += 1.0;
+    }
+  MPI_Allreduce(local, all, 3, MPI_DOUBLE, MPI_SUM, world);
+  if (all[2] == 0.0) return;
+  const double ca = all[0] / all[2], cb = all[1] / all[2];
+  double reach = 0.0, reach_all;
+  for (int i = 0; i < atom->nlocal; i++)
+    if (mask[i] & groupbit)
+      reach =
+          MAX(reach,
+              sqrt((x[i][a] - ca) * (x[i][a] - ca) + (x[i][b] - cb) * (x[i][b] - cb)) + radius[i]);
+  MPI_Allreduce(&reach, &reach_all, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double face = 2.0 * reach_all, bar_d = bar->material().diameter;
+  if (bar_d < FACE_TOLERANCE * face && comm->me == 0)
+    error->warning(FLERR,
+                   "Fix platen {}: bar {} diameter {:.6g} m is smaller than the face it loads, "
+                   "{:.6g} m across (the elements of the group); the bar carries its force over "
+                   "its own area: a bar_diameter in other units, or meant {:.6g} m or more?",
+                   id, ConcreteDEM::bar_end_name(bar->end()), bar_d, face, face);
+}
+
 void PlatenBar::check(int groupbit, int axis, const char *group_name, double wall_k)
 {
   const bool wall = wall_k >= 0.0;
-  if (!side_checked && !wall) {
-    check_side(groupbit, axis);
+  if (!side_checked) {
+    if (!wall) check_side(groupbit, axis);
+    check_face_size(groupbit, axis);
     side_checked = true;
   }
   bool known = wall;

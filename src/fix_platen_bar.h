@@ -95,6 +95,7 @@ class PlatenBar : protected Pointers {
   double input_sign() const;    // F = input_sign() * f_platen
   double stiffness_behind(int groupbit, int axis, bool &known);
   void check_side(int groupbit, int axis);
+  void check_face_size(int groupbit, int axis);
 };
 
 }    // namespace LAMMPS_NS

@@ -52,6 +52,8 @@ static constexpr double ROTATIONAL_WEIGHT = 2.5;
 static constexpr double TAU_LINKS = 3.0;
 // an element that moves more than this fraction of the smallest radius in one step: unstable
 static constexpr double UNSTABLE_STEP = 0.1;
+// an element radius above this (m) is probably a packing in other units
+static constexpr double MAX_RADIUS = 0.1;
 
 using Link = FixConcreteLinks::Link;
 
@@ -178,6 +180,11 @@ void PairConcrete::init_style()
   double onemax = 0.0;
   for (int i = 0; i < atom->nlocal; i++) onemax = MAX(onemax, atom->radius[i]);
   MPI_Allreduce(&onemax, &maxrad, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (maxrad > MAX_RADIUS && comm->me == 0)
+    error->warning(FLERR,
+                   "Pair style concrete: the largest element radius is {:.6g} m (units si): a "
+                   "packing written in mm? (then {:.6g} m)",
+                   maxrad, maxrad * 1e-3);
 
   // the conditions of the parameter files (gamma, shear_rupture, rotation)
   apply_conditions();
@@ -186,17 +193,26 @@ void PairConcrete::init_style()
     error->all(FLERR,
                "Pair style concrete: 'rotation yes' requires atom attributes omega and "
                "torque (atom_style sphere)");
-  // with rotation yes something must turn the elements, or the spins stay zero
+  // with rotation yes something must turn the elements, or the spins stay zero: an error for
+  // a run with steps, a warning for a set-up run (run 0), as LAMMPS warns of a run 0 without
+  // an integrator
   if (rotation && update->whichflag == 1) {
     bool spins = false;
     for (const auto &fix : modify->get_fix_list())
       if (utils::strmatch(fix->style, "^n[pv][eht]/sphere") ||
           utils::strmatch(fix->style, "^rigid") || utils::strmatch(fix->style, "^move"))
         spins = true;
-    if (!spins)
+    if (!spins && update->nsteps > 0)
       error->all(FLERR,
                  "Pair style concrete: 'rotation yes' but no fix integrates the spins of the "
-                 "elements (use fix nve/sphere instead of fix nve)");
+                 "elements: a run of {} steps would leave them frozen (integrate them with fix "
+                 "nve/sphere instead of fix nve)",
+                 update->nsteps);
+    if (!spins && comm->me == 0)
+      error->warning(FLERR,
+                     "Pair style concrete: 'rotation yes' but no fix integrates the spins of "
+                     "the elements; fine for this set-up run 0, a run with steps needs fix "
+                     "nve/sphere (or another spin integrator)");
   }
   // links between all type pairs: not a sub-style of pair_style hybrid
   if (force->pair != this)

@@ -20,7 +20,15 @@ using namespace LAMMPS_NS;
 using namespace ConcreteDEM;
 
 // links per element of an assembly that differ more from a parameter file's: a warning
-static constexpr double LINKS_PER_ELEMENT_TOLERANCE = 0.05;
+static constexpr double LINKS_PER_ELEMENT_TOLERANCE = 0.02;
+// what a difference in links per element did to E on the spalling specimen's recipe: an
+// assembly 4.8 % below the file's count measured E 33.2 GPa against the file's 35 (-5.1 %)
+static constexpr double E_PER_LINKS = 5.1 / 4.8;
+// the ranges of a concrete's local strengths and Young's modulus in SI units, outside which
+// a value was probably typed in other units (strengths of 1e12 Pa and more are taken as an
+// intended unbreakable link)
+static constexpr double STRENGTH_LOW = 0.1e6, STRENGTH_HIGH = 50.0e6, UNBREAKABLE = 1.0e12;
+static constexpr double E_LOW = 1.0e9, E_HIGH = 200.0e9;
 
 /* ----------------------------------------------------------------------
    pair_style concrete gamma G [rotation no|yes] [links setup|off] [rate ...]
@@ -321,6 +329,34 @@ void PairConcrete::check_coeffs(const Coeffs &c, const std::string &where)
                  "stiffness (beta) and its strength (eta) > 0, or neither",
                  where, moment_names[m], moment_values[m], moment_names[m + 1],
                  moment_values[m + 1]);
+  // plausible values (units si): a warning with what was probably meant
+  if (comm->me == 0) {
+    const double strengths[2] = {c.T, c.c};
+    const char *strength_names[2] = {"T", "c"};
+    for (int m = 0; m < 2; m++) {
+      const double v = strengths[m];
+      if (v > 0.0 && v < STRENGTH_LOW)
+        error->warning(FLERR,
+                       "Pair style concrete ({}): {} = {:.6g} Pa lies below a concrete's local "
+                       "strengths ({} to {} MPa): typed in MPa? (then {} {:.6g})",
+                       where, strength_names[m], v, STRENGTH_LOW / 1e6, STRENGTH_HIGH / 1e6,
+                       strength_names[m], v * 1e6);
+      else if (v > STRENGTH_HIGH && v < UNBREAKABLE)
+        error->warning(FLERR,
+                       "Pair style concrete ({}): {} = {:.6g} Pa lies above a concrete's local "
+                       "strengths ({} to {} MPa; 1e12 Pa and more: unbreakable on purpose)",
+                       where, strength_names[m], v, STRENGTH_LOW / 1e6, STRENGTH_HIGH / 1e6);
+    }
+    if (c.E < E_LOW)
+      error->warning(FLERR,
+                     "Pair style concrete ({}): E = {:.6g} Pa lies below a concrete's (1 to 200 "
+                     "GPa): typed in GPa? (then E {:.6g})",
+                     where, c.E, c.E * 1e9);
+    else if (c.E > E_HIGH)
+      error->warning(
+          FLERR, "Pair style concrete ({}): E = {:.6g} Pa lies above a concrete's (1 to 200 GPa)",
+          where, c.E);
+  }
   if (c.fracture_exponent < 0.0 || c.fracture_exponent > 2.0)
     error->all(FLERR,
                "Pair style concrete ({}): fracture_exponent = {} must lie in [0, 2] (2: the "
@@ -457,9 +493,11 @@ void PairConcrete::check_links_per_element(double links_created)
   if (comm->me == 0 && fabs(here - stated) > LINKS_PER_ELEMENT_TOLERANCE * stated)
     error->warning(FLERR,
                    "Pair style concrete: {:.2f} links per element here, {:.2f} in the assembly "
-                   "that {} was calibrated on ({:+.1f} %): its E, ft and fc do not transfer; "
+                   "that {} was calibrated on ({:+.1f} %): its E, ft and fc do not transfer (E "
+                   "changes by about {:.1f} % per % of links per element: expect E {:+.1f} %); "
                    "measure them with tools/uniaxial_test.py or recalibrate",
-                   here, stated, coeff_source, 100.0 * (here / stated - 1.0));
+                   here, stated, coeff_source, 100.0 * (here / stated - 1.0), E_PER_LINKS,
+                   E_PER_LINKS * 100.0 * (here / stated - 1.0));
 }
 
 /* ---------------------------------------------------------------------- */

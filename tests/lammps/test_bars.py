@@ -233,6 +233,15 @@ def test_unstable_coupling_is_warned_about(tmp_path):
     assert "bar coupling is unstable" not in stable
 
 
+def test_a_bar_narrower_than_the_face_it_loads_is_warned_about(tmp_path):
+    # the face: element a alone, 2 mm across (its diameter)
+    out, _, _ = spring_run(tmp_path, 0.01, nsteps=2, db=0.001)
+    assert "bar input diameter 0.001 m is smaller than the face it loads, 0.002 m across" in \
+        " ".join(out.split())
+    wide, _, _ = spring_run(tmp_path / "wide", 0.01, nsteps=2, db=0.0021)
+    assert "smaller than the face it loads" not in wide
+
+
 # ---------------------------------------------------------------------------------------------
 # (c)-(f) a 1D chain of elements between an input and an output bar
 

@@ -51,8 +51,10 @@ def test_good_deck_runs(tmp_path):
     (deck(style="hybrid/overlay concrete gamma 1.5 soft 1e-3",
           coeff="concrete " + GOOD_COEFF + "\npair_coeff * * soft 0.0"),
      "cannot be a sub-style of pair_style hybrid/overlay"),
-    (deck(style="concrete gamma 1.5 rotation yes").replace("fix integrate all nve/sphere", "fix i all nve"),
-     "'rotation yes' but no fix integrates the spins"),
+    (deck(style="concrete gamma 1.5 rotation yes").replace("fix integrate all nve/sphere", "fix i all nve")
+     .replace("run 0", "run 10"),
+     "'rotation yes' but no fix integrates the spins of the elements: a run of 10 steps would "
+     "leave them frozen"),
     (deck(coeff=GOOD_COEFF.replace(" c 10e6", "")), "missing coefficient(s): c"),
     (deck(coeff="/nonexistent/file.concrete"), "cannot open parameter file '/nonexistent"),
     (deck(comm=""), "requires 'comm_modify vel yes'"),
@@ -190,3 +192,40 @@ run 0
 """
     out = run_deck(again, tmp_path, extra_args=())
     assert "gamma 1.2 ignored: the links were created with gamma 1.5" in out
+
+
+def test_a_set_up_run_without_a_spin_integrator_only_warns(tmp_path):
+    """run 0 (set-up and computes) with rotation yes and fix nve: a warning, as LAMMPS warns of
+    a run 0 without an integrator; the run with steps after it stops (above)."""
+    text = deck(style="concrete gamma 1.5 rotation yes").replace("fix integrate all nve/sphere",
+                                                                 "fix i all nve")
+    out = run_deck(text, tmp_path)
+    assert "WARNING: Pair style concrete: 'rotation yes' but no fix integrates the spins" in out
+    assert "fine for this set-up run 0" in out
+
+
+@pytest.mark.parametrize("coeff, warning", [
+    (GOOD_COEFF.replace("T 2.8e6", "T 2.53"), "T = 2.53 Pa lies below a concrete's local "
+     "strengths (0.1 to 50 MPa): typed in MPa? (then T 2.53e+06)"),
+    (GOOD_COEFF.replace("c 10e6", "c 2e8"), "c = 2e+08 Pa lies above a concrete's local strengths"),
+    (GOOD_COEFF.replace("E 30e9", "E 35"), "E = 35 Pa lies below a concrete's (1 to 200 GPa): "
+     "typed in GPa? (then E 3.5e+10)"),
+])
+def test_implausible_coefficients_are_warned_about_with_what_was_meant(tmp_path, coeff, warning):
+    out = run_deck(deck(coeff=coeff), tmp_path)
+    assert warning in " ".join(out.split())
+
+
+def test_plausible_and_unbreakable_coefficients_pass_silently(tmp_path):
+    out = run_deck(deck(coeff=GOOD_COEFF.replace("T 2.8e6", "T 1e15")), tmp_path)
+    assert "WARNING" not in out
+
+
+def test_a_packing_in_mm_under_units_si_is_warned_about(tmp_path):
+    text = deck().replace("region box block 0 0.01 0 0.01 0 0.01", "region box block 0 10 0 10 0 10")
+    text = text.replace("create_atoms 1 single 0.004 0.005 0.005", "create_atoms 1 single 4 5 5")
+    text = text.replace("create_atoms 1 single 0.006 0.005 0.005", "create_atoms 1 single 6 5 5")
+    text = text.replace("set atom * diameter 2e-3", "set atom * diameter 2")
+    out = run_deck(text, tmp_path)
+    assert "the largest element radius is 1 m (units si): a packing written in mm? (then 0.001 m)" \
+        in " ".join(out.split())

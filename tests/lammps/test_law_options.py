@@ -230,10 +230,10 @@ def test_shear_rupture_of_the_file_applies_or_conflicts(tmp_path):
         run_file(tmp_path / "conflict", "gamma 1.5 shear_rupture no", "shear_rupture yes\n")
     assert "calibrated with shear_rupture yes, but the pair style has shear_rupture no" in \
         err.value.log
-    with pytest.raises(LammpsError) as err:
-        run_file(tmp_path / "rot", "gamma 1.5", "rotation yes\n")
-    # the file's rotation applies, and then the deck needs a spin integrator
-    assert "rotation yes (from" in err.value.log and "nve/sphere" in err.value.log
+    out = run_file(tmp_path / "rot", "gamma 1.5", "rotation yes\n")
+    # the file's rotation applies, and then the deck needs a spin integrator (a warning for a
+    # set-up run 0, an error for a run with steps: tests/lammps/test_errors.py)
+    assert "rotation yes (from" in out and "nve/sphere" in out
 
 
 def test_links_per_element_far_from_the_files_are_warned_about(tmp_path):
@@ -241,7 +241,9 @@ def test_links_per_element_far_from_the_files_are_warned_about(tmp_path):
     out = run_file(tmp_path / "far", "gamma 1.5", "links_per_element 13.17\n")
     assert re.search(r"1\.00 links per element here, 13\.17 in the assembly", out), out[-2000:]
     assert "tools/uniaxial_test.py" in out
-    near = run_file(tmp_path / "near", "gamma 1.5", "links_per_element 1.04\n")
+    # with the sensitivity of E measured on the spalling recipe: -5.1 % E for -4.8 % links
+    assert re.search(r"expect E -98\.2 %", out), out[-2000:]
+    near = run_file(tmp_path / "near", "gamma 1.5", "links_per_element 1.015\n")
     assert "links per element here" not in near
 
 
