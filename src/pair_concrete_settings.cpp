@@ -473,6 +473,11 @@ void PairConcrete::apply_conditions()
                  src);
     for (int m = 0; m < 3; m++) rate_args[m] = law[m];
     set_rate_law();
+    if (comm->me == 0)
+      utils::logmesg(lmp,
+                     "pair concrete: rate file: Eq. 11 with delta {:.6g}, edot_s {:.6g} 1/s, "
+                     "edot_t {:.6g} 1/s (from {})\n",
+                     law[0], law[1], law[2], src);
   }
 }
 

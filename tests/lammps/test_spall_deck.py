@@ -95,6 +95,18 @@ def test_rate_law_with_the_instantaneous_strain_rate(work):
     assert (work / "BE16-rate-tau0.chunk").is_file()     # the default name says tau
 
 
+def test_calibrated_model_takes_the_files_rate_law(work):
+    """model calibrated: `rate file`, the constants the parameter file states."""
+    text = (ROOT / "potentials" / "spalling-42.concrete").read_text()
+    lines = [ln for ln in text.splitlines() if not ln.startswith("rate_")]
+    (work / "rated.concrete").write_text(
+        "\n".join(lines) + "\nrate_delta 0.04\nrate_edot_s 3e-6\nrate_edot_t 0.7\n")
+    log = spall_run(work, 1, "calibrated", tend=1e-6, potential=work / "rated.concrete")
+    assert "model calibrated: local T = " in log and "rate file tau auto cohesion no" in log
+    assert "pair concrete: rate file: Eq. 11 with delta 0.04, edot_s 3e-06 1/s, edot_t 0.7 1/s" \
+        in log
+
+
 def deck_default(name):
     """The default of an `index` variable of in.spall (a number)."""
     deck = (EXAMPLE / "in.spall").read_text()
