@@ -15,8 +15,9 @@
 # 34.6e9 and 0.2, what this recipe measures), CPM_DATA, CPM_OUT (triaxial.curve), CPM_RATE
 # (1/s, 1), CPM_LENGTH, CPM_RADIUS (0.12 m, 0.02 m), CPM_RECORD (steps between rows, 100),
 # CPM_MAX_STRAIN (1.2e-2), CPM_STOP (0.7 of the peak of sigma1 - sigma3), CPM_MEMBRANE_EVERY
-# (steps between renewals of the membrane's forces, 10), and the CpmMat values of
-# yade_cpm_uniaxial.py.
+# and CPM_DRIVE_EVERY (steps between renewals of the membrane's forces and of the platens'
+# speeds, 10 each: the platens' axial speed is blocked, it holds in between), and the CpmMat
+# values of yade_cpm_uniaxial.py.
 import math
 import os
 import sys
@@ -108,7 +109,7 @@ O.engines = [
     InteractionLoop([Ig2_Sphere_Sphere_ScGeom(interactionDetectionFactor=1.5, label="geom")],
                     [Ip2_CpmMat_CpmMat_CpmPhys()], [Law2_ScGeom_CpmPhys_Cpm()]),
     NewtonIntegrator(damping=float(env("CPM_DAMPING", "0.4"))),
-    PyRunner(iterPeriod=1, command="drive()"),
+    PyRunner(iterPeriod=int(env("CPM_DRIVE_EVERY", "10")), command="drive()"),
     PyRunner(iterPeriod=int(env("CPM_MEMBRANE_EVERY", "10")), command="membrane()"),
     PyRunner(iterPeriod=int(env("CPM_RECORD", "100")), command="record()"),
 ]
