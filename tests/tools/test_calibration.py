@@ -66,8 +66,15 @@ def test_parameter_files_read_like_lammps_reads_them(tmp_path):
             assert set(values) == coefficients
         else:    # the calibrated files state the conditions of their calibration, and the
             # options of the link law they were calibrated with
-            law = {"softening", "knee_force", "knee_zeta", "cohesion_damage", "reclose"}
-            assert set(values) == coefficients | conditions | law, path.name
+            law = {"softening", "knee_force", "knee_zeta", "cohesion_damage", "reclose",
+                   "fracture_exponent"}
+            # and the local rate law calibrated on the homogeneous dynamic test (calibrate.py
+            # --rate), with its constants in the header
+            rate = {"rate_delta", "rate_edot_s", "rate_edot_t"}
+            assert set(values) == coefficients | conditions | law | rate, path.name
+            assert values["fracture_exponent"] == 0.0
+            header = path.read_text()
+            assert f"delta {values['rate_delta']:g}" in header and "rate file" in header
             assert values["gamma"] == read_header(path)["gamma"]
             assert values["shear_rupture"] == read_header(path)["shear_rupture"]
             assert values["rotation"] == "yes" and values["softening"] == "bilinear"
