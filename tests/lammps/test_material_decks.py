@@ -100,13 +100,16 @@ def test_confined_elastic_cylinder_follows_the_closed_forms(cylinder, moduli):
     c = read_triaxial_curve(curve)
     assert np.asarray(c["v_membrane_check"]) == pytest.approx(1.0, abs=1e-9)
     eps_h = p * (1 - 2 * nu) / E
+    # the last row of the hydrostatic stage, at the pressure p_h reached there
+    p_h = result.hydrostatic_p
+    assert 0.5 * p < p_h <= p
     print(f"E {E:.4g} Pa, nu {nu:.4f}; hydrostatic: sigma1 / p = "
-          f"{result.hydrostatic_sigma1 / p:.4f}, lateral / eps_h = "
-          f"{-result.hydrostatic_lateral / eps_h:.4f}")
+          f"{result.hydrostatic_sigma1 / p_h:.4f}, lateral / eps_h = "
+          f"{-result.hydrostatic_lateral / (eps_h * p_h / p):.4f}")
     # within 6 % on this cylinder of 8 elements across (0.5 % on examples/specimens/spalling.data
     # with spalling-42.concrete at 4.2 MPa)
-    assert result.hydrostatic_sigma1 == pytest.approx(p, rel=0.06)
-    assert -result.hydrostatic_lateral == pytest.approx(eps_h, rel=0.06)
+    assert result.hydrostatic_sigma1 == pytest.approx(p_h, rel=0.06)
+    assert -result.hydrostatic_lateral == pytest.approx(eps_h * p_h / p, rel=0.06)
     axial = (np.asarray(c["v_stage"]) > 0.5) & (c["v_strain_platens"] > eps_h + 1.5e-4)
     dev = c["v_sigma1"][axial] - c["v_p"][axial]
     assert fit(c["v_strain_gauge"][axial], dev) == pytest.approx(E, rel=0.02)

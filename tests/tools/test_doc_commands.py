@@ -35,6 +35,8 @@ TEXT_BLOCKS = {
         "the text of a warning (tests/tools/test_shpb_signals.py checks it)",
     ("doc/compression.md", "mkdir -p study/cpm && cd study/cpm"):
         "YADE's runs of the peer row: minutes of a core each, with Debian's yade",
+    ("doc/confinement.md", "mkdir -p cpm/p-0 cpm/p-0.1"):
+        "YADE's runs of the peer row: tens of minutes of a core each, with Debian's yade",
 }
 PYTHON_BLOCKS = {
     ("doc/tools.md", '"""One-line summary shown by `cdem --help`.'):

@@ -36,7 +36,8 @@ class TriaxialResult:
     strain_at_peak: float        # axial strain (inner gauge) there
     lateral_at_peak: float       # lateral strain there
     peak_reached: bool
-    hydrostatic_sigma1: float    # sigma1 at the end of the hydrostatic stage (Pa)
+    hydrostatic_sigma1: float    # sigma1 at the last row of the hydrostatic stage (Pa)
+    hydrostatic_p: float         # the pressure there (Pa; it ramps to sigma3)
     hydrostatic_lateral: float   # the lateral strain there
     membrane_check: float        # the membrane's total force over p A_lat (1)
     broken_at_peak: float        # share of the links broken at the peak
@@ -71,7 +72,7 @@ def analyse(data, fall=0.98):
         strain_at_peak=float(data["v_strain_gauge"][k]),
         lateral_at_peak=float(data["v_lateral_strain"][k]),
         peak_reached=bool(np.any(dev[k:] < fall * dev[k])),
-        hydrostatic_sigma1=float(sigma1[h]),
+        hydrostatic_sigma1=float(sigma1[h]), hydrostatic_p=float(sigma3[h]),
         hydrostatic_lateral=float(data["v_lateral_strain"][h]),
         membrane_check=float(np.mean(check)),
         broken_at_peak=float(data["c_links[3]"][k]) / links,

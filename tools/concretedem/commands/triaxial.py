@@ -82,8 +82,8 @@ def rows_of(results, fc):
             "lateral strain at the peak (1e-3)": f"{r.lateral_at_peak * 1e3:.2f}",
             "links broken at the peak (%)": f"{100 * r.broken_at_peak:.1f}",
             "links softening at the peak (%)": f"{100 * r.softening_at_peak:.1f}",
-            "hydrostatic sigma1 / sigma3": "-" if r.sigma3 == 0 else
-            f"{r.hydrostatic_sigma1 / r.sigma3:.3f}",
+            "hydrostatic stage: sigma1 / p": "-" if r.hydrostatic_p <= 0 else
+            f"{r.hydrostatic_sigma1 / r.hydrostatic_p:.3f}",
         })
     return rows
 
