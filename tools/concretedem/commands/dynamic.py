@@ -139,7 +139,7 @@ def draw(path, results, curves, static, fc, laws, mode):
         ax1.plot(np.asarray(c["v_strain"]) * 1e3, np.asarray(c["v_stress"]) / 1e6, lw=1.1,
                  label=f"{r.edot:g} 1/s")
     ax1.set_xlabel("strain (1e-3)")
-    ax1.set_ylabel(f"{mode} stress (MPa)")
+    ax1.set_ylabel(("tensile" if mode == "tension" else "compressive") + " stress (MPa)")
     ax1.set_title("stress against strain")
     ax1.legend(fontsize=8)
     edots = np.array([r.edot for r in results])

@@ -144,7 +144,7 @@ def draw(path, results, curves, fc):
         line, = ax1.plot(np.asarray(c["v_strain_gauge"]) * 1e3, dev, lw=1.1, label=label)
         ax1.plot(-np.asarray(c["v_lateral_strain"]) * 1e3, dev, "--", lw=1.0,
                  color=line.get_color())
-    ax1.set_xlabel("strain (1e-3): axial (solid), minus lateral (dashed)")
+    ax1.set_xlabel("strain (1e-3): axial (solid), lateral expansion to the left (dashed)")
     ax1.set_ylabel("axial minus lateral stress (MPa)")
     ax1.set_title("stress difference against strain")
     ax1.legend(fontsize=8)
@@ -161,7 +161,7 @@ def draw(path, results, curves, fc):
         ax2.plot(s3[~reached], s1[~reached], "k^", mfc="none", label="assembly, still rising")
     ax2.set_xlabel("lateral pressure (MPa)")
     ax2.set_ylabel("axial stress at the peak (MPa)")
-    ax2.set_title(f"peak against confinement, fc = {fc / 1e6:.1f} MPa")
+    ax2.set_title(f"peak against confinement (unconfined peak {base:.1f} MPa)")
     ax2.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)
