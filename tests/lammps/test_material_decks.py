@@ -15,12 +15,11 @@ the same cylinder measures:
   specimen that is not a cylinder about z.
 """
 
-import math
 
 import numpy as np
 import pytest
 
-from concretedem.dynamic import read_dynamic_curve, run_dynamic, analyse as analyse_dynamic
+from concretedem.dynamic import read_dynamic_curve, run_dynamic
 from concretedem.triaxial import read_triaxial_curve, run_triaxial
 from lmprun import run_deck
 

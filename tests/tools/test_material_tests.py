@@ -13,7 +13,7 @@ import pytest
 from concretedem import rate_laws
 from concretedem.dynamic import analyse as analyse_dynamic
 from concretedem.errors import InputError
-from concretedem.triaxial import TriaxialResult, analyse as analyse_triaxial, confinement_slopes
+from concretedem.triaxial import analyse as analyse_triaxial, confinement_slopes
 
 TOOLS = Path(__file__).resolve().parents[2] / "tools"
 
@@ -197,7 +197,7 @@ def test_a_variant_changes_only_the_keywords_it_names():
 
 
 def test_the_study_table_replaces_the_marked_table_of_a_page(tmp_path):
-    from concretedem.confinement_study import replace_table
+    from concretedem.tables import replace_table
     page = tmp_path / "p.md"
     page.write_text("intro\n<!-- t: begin -->\nold\n<!-- t: end -->\nafter\n")
     replace_table(page, "t", "| new |\n")

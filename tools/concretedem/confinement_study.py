@@ -19,6 +19,7 @@ from .compression_study import (compression_metrics, criteria, modulus_between,
                                 tension_metrics)
 from .concrete_file import LAW_OPTIONS, read_parameter_file
 from .errors import InputError
+from .tables import markdown_table
 from .triaxial import analyse, confinement_slopes, read_triaxial_curve, run_triaxial
 from .uniaxial import COEFFS, UNIAXIAL_STRESS, Specimen, read_curve, run_uniaxial
 
@@ -86,15 +87,14 @@ def keywords(law, base):
 def variant_law(name, base, law=None):
     """(the triaxial deck's keywords after the file, the tension test's coefficients and
     law keywords) of a variant."""
-    extra = keywords(VARIANTS[name][1] if law is None else law, base)
-    coeffs = {k: float(extra.pop(k, base[k])) for k in COEFFS}
+    given = keywords(VARIANTS[name][1] if law is None else law, base)
+    coeffs = {k: float(given.get(k, base[k])) for k in COEFFS}
     options = {k: base[k] for k in LAW_OPTIONS if k in base}
-    options.update(extra)
+    options.update({k: v for k, v in given.items() if k not in COEFFS})
     unknown = [k for k in options if k not in LAW_OPTIONS]
     if unknown:
         raise InputError(f"variant {name}: unknown keyword(s) {', '.join(unknown)}")
-    after_file = " ".join(f"{k} {v}" for k, v in keywords(VARIANTS[name][1] if law is None
-                                                         else law, base).items())
+    after_file = " ".join(f"{k} {v}" for k, v in given.items())
     return after_file, coeffs, " ".join(f"{k} {v}" for k, v in options.items())
 
 
@@ -157,30 +157,17 @@ def row(name, tension, triaxial, study, header):
 
 def table(rows, fractions):
     cols = [f for f in fractions if f > 0]
-    head = ("| variant | keywords | ft (MPa) | fc (MPa) | fc/ft | "
-            + " | ".join(f"k at {f:g} fc" for f in cols)
-            + " | uniaxial criteria met |")
-    lines = [head, "|" + " --- |" * (6 + len(cols))]
+    cells = []
     for r in rows:
-        ks = []
+        cell = {"variant": r["name"], "keywords": f"`{r['keywords'] or '-'}`",
+                "ft (MPa)": f"{r['ft'] / 1e6:.2f}", "fc (MPa)": f"{r['fc'] / 1e6:.1f}",
+                "fc/ft": f"{r['fc/ft']:.1f}"}
         for f in cols:
-            k, reached, eps = r["k"][f"{f:g}"]
-            ks.append(f"{k:.1f}" + ("" if reached else " (no peak by the end)"))
-        lines.append(f"| {r['name']} | `{r['keywords'] or '-'}` | {r['ft'] / 1e6:.2f} | "
-                     f"{r['fc'] / 1e6:.1f} | {r['fc/ft']:.1f} | " + " | ".join(ks)
-                     + f" | {r['met']} / {len(r['criteria'])} |")
-    return "\n".join(lines) + "\n"
-
-
-def replace_table(doc, name, text):
-    """Puts text between the markers named name in the doc page (Markdown)."""
-    begin, end = f"<!-- {name}: begin -->", f"<!-- {name}: end -->"
-    page = Path(doc).read_text()
-    if begin not in page or end not in page:
-        raise InputError(f"{doc}: no '{begin}' ... '{end}' markers")
-    head, rest = page.split(begin, 1)
-    _, tail = rest.split(end, 1)
-    Path(doc).write_text(head + begin + "\n" + text + end + tail)
+            k, reached, _ = r["k"][f"{f:g}"]
+            cell[f"k at {f:g} fc"] = f"{k:.1f}" + ("" if reached else " (no peak by the end)")
+        cell["uniaxial criteria met"] = f"{r['met']} / {len(r['criteria'])}"
+        cells.append(cell)
+    return markdown_table(cells)
 
 
 def run_study(study, names, jobs=1):

@@ -166,12 +166,3 @@ def table_rows(results, static_strength, laws, fcs):
         })
         rows.append(row)
     return rows
-
-
-def markdown_table(rows):
-    if not rows:
-        return ""
-    head = list(rows[0])
-    lines = ["| " + " | ".join(head) + " |", "| " + " | ".join("---" for _ in head) + " |"]
-    lines += ["| " + " | ".join(str(row[h]) for h in head) + " |" for row in rows]
-    return "\n".join(lines) + "\n"

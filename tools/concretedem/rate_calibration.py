@@ -29,20 +29,10 @@ import numpy as np
 from .concrete_file import read_header, read_parameter_file
 from .dynamic import RATE_RANGE, run_dynamic
 from .errors import InputError, run_guarded
-from .rate_laws import malvar_tension
+from .rate_laws import eq11_dif, malvar_tension
 
 PAPER = (1.0 / 38.0, 5e-6, 1.0)    # the paper's Eq. 11: delta, edot_s, edot_t
 RATES = (1.0, 10.0, 35.9, 70.4, 150.0)
-
-
-def eq11_dif(edot, delta, edot_s, edot_t):
-    """DIF of Eq. 11's form: 1 up to edot_s, (edot/edot_s)^delta up to edot_t,
-    theta (edot/edot_s)^(1/3) above with theta = (edot_t/edot_s)^(delta - 1/3) (the branches
-    meet; concrete_law.h RateLaw::hentz)."""
-    edot = np.asarray(edot, dtype=float)
-    x = np.maximum(edot, edot_s) / edot_s
-    theta = (edot_t / edot_s) ** (delta - 1.0 / 3.0)
-    return np.where(edot <= edot_t, x ** delta, theta * x ** (1.0 / 3.0))
 
 
 def fit_constants(rates, targets, start):

@@ -6,7 +6,8 @@ returns the DIFs (1 below the law's static rate).
 - CEB-FIP Model Code 1990, tension (Eq. 10 of the paper, with the Model Code's factor 6) and
   compression;
 - fib Model Code 2010 (its Eq. 5.1-104 to 5.1-107), tension and compression;
-- Malvar and Crawford (1998), tension.
+- Malvar and Crawford (1998), tension;
+- the form of the paper's local law (Eq. 11) with any constants.
 """
 
 import numpy as np
@@ -62,6 +63,17 @@ def malvar_tension(edot, fcs, fco=SIGMA_CO):
     beta = 10.0 ** (6.0 * d - 2.0)
     x = np.maximum(edot, 1e-6) / 1e-6
     return np.where(edot <= 1.0, x ** d, beta * x ** (1.0 / 3.0))
+
+
+def eq11_dif(edot, delta, edot_s, edot_t):
+    """The local law of the form of the paper's Eq. 11 (pair_style concrete rate hentz, rate
+    file): 1 up to edot_s, (edot/edot_s)^delta up to edot_t, theta (edot/edot_s)^(1/3) above
+    with theta = (edot_t/edot_s)^(delta - 1/3) (the branches meet; concrete_law.h
+    RateLaw::hentz)."""
+    edot = np.asarray(edot, dtype=float)
+    x = np.maximum(edot, edot_s) / edot_s
+    theta = (edot_t / edot_s) ** (delta - 1.0 / 3.0)
+    return np.where(edot <= edot_t, x ** delta, theta * x ** (1.0 / 3.0))
 
 
 # the laws to plot beside a test, by mode: (name, function)

@@ -44,25 +44,14 @@ from .concrete_file import read_header
 from .errors import InputError
 from .faces import FaceCondition
 from .lammpsio import dump_timesteps, read_ave_time, read_dump
+from .rate_laws import ceb_compression
 
 PLATEAU_FROM = 0.5
 OUTER, CORE = 0.8, 0.5
 
-# CEB-FIP Model Code 1990 in compression (SPEC Section 5; for comparison only)
-CEB_EDOT_S = 30e-6       # 1/s
-CEB_EDOT_T = 30.0        # 1/s, change of slope
-CEB_FCO = 10e6           # Pa
-
-
-def ceb_compression_dif(edot, fcs, fco=CEB_FCO):
-    """CEB-FIP 1990 compressive DIF: (edot/30e-6)^(1.026 a) up to 30 1/s,
-    g (edot/30e-6)^(1/3) above, a = 1/(5 + 9 fcs/fco), log10 g = 6.156 a - 2; 1 below
-    30e-6 1/s."""
-    edot = np.asarray(edot, dtype=float)
-    a = 1.0 / (5.0 + 9.0 * fcs / fco)
-    g = 10.0 ** (6.156 * a - 2.0)
-    x = np.maximum(edot, CEB_EDOT_S) / CEB_EDOT_S
-    return np.where(edot <= CEB_EDOT_T, x ** (1.026 * a), g * x ** (1.0 / 3.0))
+# CEB-FIP Model Code 1990 in compression (SPEC Section 5; for comparison only): the law of
+# concretedem.rate_laws, under the name the SHPB tools use
+ceb_compression_dif = ceb_compression
 
 
 def read_info(path):

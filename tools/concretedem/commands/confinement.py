@@ -17,25 +17,22 @@ runs have finished in OUT is read again, not run.
 from pathlib import Path
 
 from ..cli import add_command
-from ..confinement_study import VARIANTS, Study, replace_table, run_study
+from ..confinement_study import VARIANTS, Study, run_study
 from ..errors import InputError
+from ..tables import add_doc_options, publish
+from ._specimen import add_specimen_options, parse_fractions
 
 
 def register(subparsers):
     p = add_command(subparsers, "confinement", __doc__)
-    p.add_argument("--data", help="the specimen's data file (a cylinder about z)")
-    p.add_argument("--length", type=float, help="specimen height along z (m)")
-    p.add_argument("--radius", type=float, help="specimen radius (m)")
-    p.add_argument("--potential", help="the parameter file the variants change")
+    add_specimen_options(p, required=False)    # not with --list
     p.add_argument("--variants", default="file", help="comma-separated variant names")
     p.add_argument("--fractions", default="0,0.05,0.1,0.2",
                    help="lateral pressures as fractions of fc, comma-separated (0 included)")
     p.add_argument("--strain-rate", type=float, default=1.0, help="strain rate of the tests (1/s)")
     p.add_argument("--jobs", type=int, default=1, help="variants run at once")
     p.add_argument("--out", default="confinement", help="folder of the runs and the table")
-    p.add_argument("--doc", help="a doc page whose marked confinement table is replaced")
-    p.add_argument("--table-name", default="confinement table",
-                   help="the name in the page's markers")
+    add_doc_options(p, "confinement table")
     p.add_argument("--list", action="store_true", help="list the variants and exit")
     p.set_defaults(func=run)
 
@@ -48,19 +45,11 @@ def run(args):
     for name in ("data", "length", "radius", "potential"):
         if getattr(args, name) is None:
             raise InputError(f"--{name} is required (except with --list)")
-    try:
-        fractions = tuple(float(w) for w in args.fractions.split(",") if w.strip())
-    except ValueError:
-        raise InputError(f"--fractions '{args.fractions}': not a list of numbers") from None
-    if any(not 0.0 <= f < 1.0 for f in fractions):
-        raise InputError(f"--fractions {args.fractions}: each must lie in [0, 1) (sigma3 / fc)")
+    fractions = tuple(parse_fractions(args.fractions))
     Path(args.out).mkdir(parents=True, exist_ok=True)
     study = Study(Path(args.data), args.length, args.radius, Path(args.potential),
                   fractions=fractions, strain_rate=args.strain_rate, out=Path(args.out))
     names = [n for n in args.variants.split(",") if n]
     _, text = run_study(study, names, jobs=args.jobs)
-    print(text)
-    if args.doc:
-        replace_table(args.doc, args.table_name, text)
-        print(f"wrote the table into {args.doc}")
+    publish(args, text)
     return 0

@@ -18,24 +18,21 @@ from the parameter file's header (its 'measured:' ft or fc and the 'concrete:' f
 --static-strength and --fc give them.
 """
 
-import csv
 from pathlib import Path
 
 from .. import figures
 from ..cli import add_command
 from ..concrete_file import read_header
-from ..dynamic import (MODES, analyse, check_rate, markdown_table, read_dynamic_curve,
-                       run_dynamic, table_rows)
+from ..dynamic import MODES, analyse, check_rate, read_dynamic_curve, run_dynamic, table_rows
 from ..errors import InputError
 from ..rate_laws import LAWS
+from ..tables import add_doc_options, markdown_table, publish, write_csv
+from ._specimen import add_specimen_options
 
 
 def register(subparsers):
     p = add_command(subparsers, "dynamic", __doc__)
-    p.add_argument("--data", required=True, help="the specimen's data file (a cylinder about z)")
-    p.add_argument("--length", type=float, required=True, help="specimen height along z (m)")
-    p.add_argument("--radius", type=float, required=True, help="specimen radius (m)")
-    p.add_argument("--potential", required=True, help="the parameter file (.concrete)")
+    add_specimen_options(p)
     p.add_argument("--mode", choices=MODES, default="tension", help="the test's direction")
     p.add_argument("--rates", required=True,
                    help="strain rates (1/s), comma-separated, within 1e-2 to 1e3")
@@ -54,10 +51,7 @@ def register(subparsers):
     p.add_argument("--reuse", action="store_true",
                    help="analyse the curve of a rate already run in OUT instead of running it")
     p.add_argument("--out", default="dynamic", help="folder of the results")
-    p.add_argument("--doc", help="a doc page whose marked table (--table-name) is replaced by "
-                                 "the results table")
-    p.add_argument("--table-name", default="dynamic table",
-                   help="the name in the page's '<!-- NAME: begin/end -->' markers")
+    add_doc_options(p, "dynamic table")
     p.set_defaults(func=run)
 
 
@@ -111,10 +105,7 @@ def run(args):
                  else "stress not below 10 % of the peak"), flush=True)
     laws = LAWS[args.mode]
     rows = table_rows(results, static, laws, fc)
-    with open(out / "dynamic.csv", "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_csv(out / "dynamic.csv", rows)
     what = "tensile" if args.mode == "tension" else "compressive"
     text = (f"Homogeneous dynamic {args.mode} of `{args.data}` with `{args.potential}`"
             f"{' ' + args.law if args.law else ''}, "
@@ -122,11 +113,7 @@ def run(args):
             f"{static / 1e6:.2f} MPa; the laws for fc = {fc / 1e6:.1f} MPa.\n\n"
             + markdown_table(rows))
     (out / "dynamic.md").write_text(text)
-    print(text)
-    if args.doc:
-        from ..confinement_study import replace_table
-        replace_table(args.doc, args.table_name, text)
-        print(f"wrote the table into {args.doc} ({args.table_name})")
+    publish(args, text)
     draw(out / "dynamic.png", results, curves, static, fc, laws, args.mode)
     print(f"wrote {out / 'dynamic.md'}, {out / 'dynamic.csv'}, {out / 'dynamic.png'}")
 

@@ -14,24 +14,21 @@ The pressures are the fractions of the concrete's fc (the file's target fc unles
 hydrostatic stage uses the file's measured E and its target nu unless --E and --nu.
 """
 
-import csv
 from pathlib import Path
 
 from .. import figures
 from ..cli import add_command
 from ..concrete_file import read_header
-from ..dynamic import markdown_table
 from ..errors import InputError
+from ..tables import add_doc_options, markdown_table, publish, write_csv
 from ..triaxial import (CONCRETE_K, analyse, confinement_slopes, read_triaxial_curve,
                         run_triaxial)
+from ._specimen import add_specimen_options, parse_fractions
 
 
 def register(subparsers):
     p = add_command(subparsers, "triaxial", __doc__)
-    p.add_argument("--data", required=True, help="the specimen's data file (a cylinder about z)")
-    p.add_argument("--length", type=float, required=True, help="specimen height along z (m)")
-    p.add_argument("--radius", type=float, required=True, help="specimen radius (m)")
-    p.add_argument("--potential", required=True, help="the parameter file (.concrete)")
+    add_specimen_options(p)
     p.add_argument("--law", default="", help="pair_coeff keywords after the parameter file")
     p.add_argument("--fractions", default="0,0.05,0.1,0.2",
                    help="lateral pressures as fractions of fc, comma-separated (0 included)")
@@ -47,25 +44,8 @@ def register(subparsers):
     p.add_argument("--reuse", action="store_true",
                    help="analyse the curve of a pressure already run in OUT instead of running it")
     p.add_argument("--out", default="triaxial", help="folder of the results")
-    p.add_argument("--doc", help="a doc page whose marked table (--table-name) is replaced by "
-                                 "the results table")
-    p.add_argument("--table-name", default="triaxial table",
-                   help="the name in the page's '<!-- NAME: begin/end -->' markers")
+    add_doc_options(p, "triaxial table")
     p.set_defaults(func=run)
-
-
-def parse_fractions(text):
-    try:
-        fractions = [float(w) for w in text.split(",") if w.strip()]
-    except ValueError:
-        raise InputError(f"--fractions '{text}': not a comma-separated list of numbers") from None
-    bad = [f for f in fractions if not 0.0 <= f < 1.0]
-    if bad:
-        raise InputError(f"--fractions: {bad[0]:g} must lie in [0, 1) (sigma3 / fc; a "
-                         "negative value would be a tensile pressure)")
-    if 0.0 not in fractions:
-        raise InputError("--fractions must include 0: k is measured against the unconfined test")
-    return fractions
 
 
 def rows_of(results, fc):
@@ -116,20 +96,13 @@ def run(args):
               f"axial strain {result.strain_at_peak:.3e}"
               + ("" if result.peak_reached else " (no peak: still rising)"), flush=True)
     rows = rows_of(results, fc)
-    with open(out / "triaxial.csv", "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    write_csv(out / "triaxial.csv", rows)
     text = (f"Confined compression of `{args.data}` with `{args.potential}`"
             f"{' ' + args.law if args.law else ''}, axial strain rate {args.strain_rate:g} 1/s; "
             f"fc = {fc / 1e6:.1f} MPa (target), concrete's k {CONCRETE_K[0]}-{CONCRETE_K[1]}.\n\n"
             + markdown_table(rows))
     (out / "triaxial.md").write_text(text)
-    print(text)
-    if args.doc:
-        from ..confinement_study import replace_table
-        replace_table(args.doc, args.table_name, text)
-        print(f"wrote the table into {args.doc} ({args.table_name})")
+    publish(args, text)
     draw(out / "triaxial.png", results, curves, fc)
     print(f"wrote {out / 'triaxial.md'}, {out / 'triaxial.csv'}, {out / 'triaxial.png'}")
 
