@@ -26,7 +26,7 @@ static const char *SYNTAX =
 
 FixProjectile::FixProjectile(LAMMPS *lmp, int narg, char **arg) :
     Fix(lmp, narg, arg), axis(-1), sign(0.0), start(0.0), velocity(0.0), mass(0.0), mu(0.1),
-    v_slip(1e-3), contacts(0.0), restarted(0)
+    v_slip(1e-3), contacts(0.0), friction_work(0.0), contact_energy(0.0), restarted(0)
 {
   tip[0] = tip[1] = tip[2] = 0.0;
   force[0] = force[1] = force[2] = force[3] = 0.0;
@@ -108,7 +108,7 @@ FixProjectile::FixProjectile(LAMMPS *lmp, int narg, char **arg) :
 
   scalar_flag = 1;
   vector_flag = 1;
-  size_vector = 7;
+  size_vector = 9;
   global_freq = 1;
   extscalar = 0;
   extvector = 0;
@@ -139,6 +139,8 @@ void FixProjectile::init()
 {
   if (utils::strmatch(update->integrate_style, "^respa"))
     error->all(FLERR, "Fix projectile does not support run_style respa");
+  if (!atom->rmass_flag)
+    error->all(FLERR, "Fix projectile needs per-atom masses (atom_style sphere)");
 }
 
 /* ----------------------------------------------------------------------
@@ -172,7 +174,7 @@ void FixProjectile::setup(int /*vflag*/)
                  static_cast<bigint>(all[1]), all[0]);
     restarted = 1;    // checked once
   }
-  contact_forces();
+  contact_forces(false);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -188,7 +190,7 @@ void FixProjectile::initial_integrate(int /*vflag*/)
 
 void FixProjectile::post_force(int /*vflag*/)
 {
-  contact_forces();
+  contact_forces(true);
 }
 
 /* ---------------------------------------------------------------------- */
@@ -213,18 +215,21 @@ void FixProjectile::meridian(const double *xi, double *rel, double &along, doubl
 
 /* ----------------------------------------------------------------------
    the forces of the projectile on the elements of the group it overlaps (added to f and,
-   with friction and torques, to torque), and their sum on the projectile
+   with friction and torques, to torque), and their sum on the projectile; the elastic energy
+   of the contacts, and with tally the work of friction over this step (its power at the
+   step's velocities times dt) added to friction_work
 ------------------------------------------------------------------------- */
 
-void FixProjectile::contact_forces()
+void FixProjectile::contact_forces(bool tally)
 {
   double **x = atom->x, **v = atom->v, **f = atom->f;
   double **omega = atom->omega_flag ? atom->omega : nullptr;
   double **torque = atom->torque_flag ? atom->torque : nullptr;
   double *radius = atom->radius;
+  double *rmass = atom->rmass;
   const int *mask = atom->mask;
   const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-  double local[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
+  double local[7] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   for (int i = 0; i < atom->nlocal; i++) {
     if (!(mask[i] & groupbit)) continue;
     double rel[3], along, rho;
@@ -246,7 +251,9 @@ void FixProjectile::contact_forces()
     double n[3];
     for (int d = 0; d < 3; d++) n[d] = c.n_rho * er[d];
     n[axis] -= sign * c.n_h;
-    const double fn = stiffness.normal(R) * overlap;
+    const double kn = stiffness.normal(R);
+    const double fn = kn * overlap;
+    local[5] += 0.5 * kn * overlap * overlap;
     double fe[3];
     for (int d = 0; d < 3; d++) fe[d] = fn * n[d];
     // friction against the sliding of the element's contact point on the projectile
@@ -264,11 +271,14 @@ void FixProjectile::contact_forces()
       double vt[3];
       for (int d = 0; d < 3; d++) vt[d] = vc[d] - vn * n[d];
       const double speed = std::sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
-      const double ft = ConcreteDEM::projectile_friction(fn, mu, speed, v_slip);
+      const double stop =
+          ConcreteDEM::friction_stop_force(rmass[i], speed, update->dt, omega != nullptr);
+      const double ft = ConcreteDEM::projectile_friction(fn, mu, speed, v_slip, stop);
       if (ft > 0.0) {
         double ff[3];
         for (int d = 0; d < 3; d++) ff[d] = -ft * vt[d] / speed;
         for (int d = 0; d < 3; d++) fe[d] += ff[d];
+        local[6] += ft * speed;    // the power of friction against the sliding
         if (torque) {
           // (-R n) x ff
           torque[i][0] += -R * (n[1] * ff[2] - n[2] * ff[1]);
@@ -284,10 +294,12 @@ void FixProjectile::contact_forces()
       if (d != axis) local[1 + d] -= fe[d];
     local[4] += 1.0;
   }
-  double all[5];
-  MPI_Allreduce(local, all, 5, MPI_DOUBLE, MPI_SUM, world);
+  double all[7];
+  MPI_Allreduce(local, all, 7, MPI_DOUBLE, MPI_SUM, world);
   for (int k = 0; k < 4; k++) force[k] = all[k];
   contacts = all[4];
+  contact_energy = all[5];
+  if (tally) friction_work += all[6] * update->dt;
 }
 
 /* ---------------------------------------------------------------------- */
@@ -300,7 +312,8 @@ double FixProjectile::compute_scalar()
 /* ----------------------------------------------------------------------
    1 tip's axial coordinate, 2 velocity along the direction, 3 axial force on the projectile
    along the direction (< 0: it slows down), 4 distance travelled since the fix was defined,
-   5 elements in contact, 6 kinetic energy, 7 magnitude of the lateral force
+   5 elements in contact, 6 kinetic energy, 7 magnitude of the lateral force, 8 energy
+   dissipated by friction at its surface since defined, 9 elastic energy of its contacts
 ------------------------------------------------------------------------- */
 
 double FixProjectile::compute_vector(int n)
@@ -320,6 +333,10 @@ double FixProjectile::compute_vector(int n)
       return 0.5 * mass * velocity * velocity;
     case 6:
       return std::sqrt(force[1] * force[1] + force[2] * force[2] + force[3] * force[3]);
+    case 7:
+      return friction_work;
+    case 8:
+      return contact_energy;
   }
   return 0.0;
 }
@@ -329,10 +346,10 @@ double FixProjectile::compute_vector(int n)
 void FixProjectile::write_restart(FILE *fp)
 {
   if (comm->me == 0) {
-    const double list[3] = {tip[axis], velocity, start};
-    const int size = 3 * sizeof(double);
+    const double list[4] = {tip[axis], velocity, start, friction_work};
+    const int size = 4 * sizeof(double);
     fwrite(&size, sizeof(int), 1, fp);
-    fwrite(list, sizeof(double), 3, fp);
+    fwrite(list, sizeof(double), 4, fp);
   }
 }
 
@@ -340,10 +357,11 @@ void FixProjectile::write_restart(FILE *fp)
 
 void FixProjectile::restart(char *buf)
 {
-  double list[3];
-  memcpy(list, buf, 3 * sizeof(double));
+  double list[4];
+  memcpy(list, buf, 4 * sizeof(double));
   tip[axis] = list[0];
   velocity = list[1];
   start = list[2];
+  friction_work = list[3];
   restarted = 1;
 }

@@ -45,11 +45,13 @@ class FixProjectile : public Fix {
   std::string material_file;
   ConcreteDEM::OgiveProjectile body;
   ConcreteDEM::WallStiffness stiffness;
-  double force[4];    // on the projectile: along its direction, then lateral x, y, z
-  double contacts;    // elements touching it
-  int restarted;      // the state came from a restart file: no overlap check
+  double force[4];          // on the projectile: along its direction, then lateral x, y, z
+  double contacts;          // elements touching it
+  double friction_work;     // energy dissipated by friction at its surface since defined
+  double contact_energy;    // elastic energy of its contacts now
+  int restarted;            // the state came from a restart file: no overlap check
 
-  void contact_forces();
+  void contact_forces(bool tally);
   void meridian(const double *xi, double *rel, double &along, double &rho) const;
 };
 

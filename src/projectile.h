@@ -127,12 +127,25 @@ class OgiveProjectile {
 // the normal force k_n delta along the outward normal, and the friction mu k_n delta against
 // the tangential relative velocity vt of the element's contact point (its magnitude |vt|),
 // regularised over v_slip: below it the friction grows linearly with |vt|, so that a contact
-// that does not slide feels none. Returns the friction's magnitude (a force, >= 0).
-inline double projectile_friction(double normal_force, double mu, double vt, double v_slip)
+// that does not slide feels none. The friction is also at most stop_force, the force that
+// takes half of |vt| away in one time step (0.5 m_eff |vt| / dt): an explicit step cannot
+// integrate a stiffer drag, whose force would reverse the sliding every step and book as
+// dissipated energy the elements never lost. Returns the friction's magnitude (a force, >= 0).
+inline double projectile_friction(double normal_force, double mu, double vt, double v_slip,
+                                  double stop_force)
 {
   if (!(mu > 0.0) || !(normal_force > 0.0) || !(vt > 0.0)) return 0.0;
   const double scale = vt < v_slip ? vt / v_slip : 1.0;
-  return mu * normal_force * scale;
+  return std::min(mu * normal_force * scale, stop_force);
+}
+
+// The force that takes half of the sliding speed vt of a contact point away in one step dt,
+// for an element of mass m: m_eff = m, or 2/7 m for a sphere that also rolls (I = 0.4 m R^2:
+// 1 / m_eff = 1 / m + R^2 / I).
+inline double friction_stop_force(double mass, double vt, double dt, bool rotates)
+{
+  const double m_eff = rotates ? mass * 2.0 / 7.0 : mass;
+  return 0.5 * m_eff * vt / dt;
 }
 
 }    // namespace ConcreteDEM

@@ -10,8 +10,12 @@ Expected values are computed here, not by the fix:
   which test_platen_wall checks), and with
   friction, while the projectile slides past it, mu times that force along the projectile's
   motion;
+- the energy balance: the projectile's kinetic energy, the elements' (translational and
+  rotational), the contacts' elastic energy, the work of friction at the projectile's surface
+  and, in a bonded block, the pair style's energy and dissipation sum to the projectile's
+  kinetic energy at the start;
 - a bonded block hit at 100 m/s: the same history of the projectile on 1 and 2 ranks (to
-  1e-9), and across a restart (to 1e-6);
+  1e-9), and across a restart (to 1e-6), the friction work included;
 - bad input stops with the value.
 """
 
@@ -64,7 +68,10 @@ variable vx equal vx[1]
 variable vz equal vz[1]
 variable fx equal fx[1]
 variable fz equal fz[1]
-thermo_style custom step time f_p[1] f_p[2] f_p[3] f_p[5] f_p[6] f_p[7] v_x v_vx v_vz v_fx v_fz
+compute ke all ke
+compute erot all erotate/sphere
+thermo_style custom step time f_p[1] f_p[2] f_p[3] f_p[5] f_p[6] f_p[7] v_x v_vx v_vz v_fx v_fz &
+    f_p[8] f_p[9] c_ke c_erot
 thermo_modify format float %.15g
 thermo {every}
 timestep {dt!r}
@@ -85,6 +92,35 @@ def test_an_elastic_head_on_collision_gives_the_1d_closed_form(tmp_path):
     energy = 0.5 * M * v_p ** 2 + 0.5 * MASS * v_e ** 2
     assert t["f_p[6]"][-1] == pytest.approx(0.5 * M * v_p ** 2, rel=1e-12)
     assert energy == pytest.approx(0.5 * M * V ** 2, rel=1e-4)
+    assert t["f_p[8]"].max() == 0.0 and t["f_p[9]"][-1] == 0.0
+
+
+def test_during_a_collision_the_contact_holds_the_missing_kinetic_energy(tmp_path):
+    """Every 2 steps through the head-on collision: the kinetic energies plus the contact's
+    elastic energy 0.5 k_n overlap^2 (entry 9) stay those of the start."""
+    M, V = 2e-4, 10.0
+    t = one_element(tmp_path, 0.0, -0.0025, 0.0, 0.0, M, V, steps=8000, every=2)
+    on = t["f_p[5]"] == 1
+    assert on.sum() > 20 and t["f_p[9]"][on].max() > 0.2 * 0.5 * M * V ** 2
+    total = t["f_p[6]"] + t["c_ke"] + t["f_p[9]"]
+    np.testing.assert_allclose(total, 0.5 * M * V ** 2, rtol=2e-4)
+
+
+def test_friction_work_closes_the_energy_balance_of_a_sliding_element(tmp_path):
+    """An element pressed into the shank of a 0.05 kg projectile passing at 5 m/s: the
+    projectile's kinetic energy falls by the element's kinetic energy (translational and
+    rotational), the contact's elastic energy and the friction work (entry 8), which grows
+    by mu F_n times the sliding speed per unit time and is a fair share of the total."""
+    x0 = D / 2 + R + 1e-7
+    M, V, mu = 0.05, 5.0, 0.2
+    t = one_element(tmp_path, x0, 0.06, -1.0, 0.0, M, V, friction=mu, steps=1500, every=1,
+                    dt=1e-8)
+    assert (t["f_p[5]"] == 1).sum() > 100 and t["f_p[5]"][-1] == 0    # touched and left
+    start = 0.5 * M * V ** 2 + 0.5 * MASS * 1.0
+    total = t["f_p[6]"] + t["c_ke"] + t["c_erot"] + t["f_p[9]"] + t["f_p[8]"]
+    lost = start - t["f_p[6]"][-1]
+    assert t["f_p[8]"][-1] > 0.3 * lost
+    np.testing.assert_allclose(total - start, 0.0, atol=1e-2 * lost)
 
 
 def test_the_shank_pushes_an_element_with_the_face_stiffness(tmp_path):
@@ -140,16 +176,21 @@ timestep 2e-8
 """
 
 
-def block(workdir, nprocs=1, tail="run 1200\n", friction=0.1):
+def block(workdir, nprocs=1, tail="run 1200\n", friction=0.1, off_axis=False, dt=2e-8):
+    """The block hit at 100 m/s; off_axis: the projectile's axis passes 3.2 mm off the
+    block's centre line, so that its nose slides along the elements it pushes aside."""
     mat = material(workdir)
     deck = BLOCK.format(mat=mat, tip=1.2e-3).replace("friction 0.1", f"friction {friction!r}")
+    if off_axis:
+        deck = deck.replace("tip 0 0 0.0012", "tip 0.003 0.001 0.0012")
+    deck = deck.replace("timestep 2e-8", f"timestep {dt!r}")
     run_deck(deck + tail, workdir, nprocs=nprocs)
     return read_thermo(Path(workdir) / "log.lammps")
 
 
 def test_a_block_hit_on_one_and_two_ranks_gives_the_same_projectile(tmp_path):
-    one = block(tmp_path / "one")[-1]
-    two = block(tmp_path / "two", nprocs=2)[-1]
+    one = block(tmp_path / "one", off_axis=True)[-1]
+    two = block(tmp_path / "two", nprocs=2, off_axis=True)[-1]
     assert one["f_p[5]"].max() >= 3         # the nose went in
     assert one["f_p[2]"][-1] < 100.0        # and slowed down
     for key in ("f_p[1]", "f_p[2]", "f_p[3]"):
@@ -184,6 +225,53 @@ run 600
     assert second["f_p[4]"][0] == pytest.approx(100 * 600 * 2e-8, rel=0.2)   # travelled
     for key in ("f_p[1]", "f_p[2]"):
         assert second[key][-1] == pytest.approx(straight[key][-1], rel=1e-10)
+
+
+ENERGY = """compute links all pair concrete
+compute ke all ke
+compute erot all erotate/sphere
+compute pe all pe
+variable total equal f_p[6]+c_ke+c_erot+c_pe+c_links[7]+c_links[8]+f_p[8]+f_p[9]
+thermo_style custom step f_p[2] f_p[5] f_p[8] f_p[9] c_links[3] v_total
+thermo_modify format float %.15g
+"""
+
+
+def off_axis_block(workdir, dt, steps, tail=""):
+    return block(workdir, tail=ENERGY + f"run {steps}\n" + tail, off_axis=True, dt=dt)[-1]
+
+
+def test_a_block_hit_with_friction_keeps_its_energy_and_restarts_its_friction_work(tmp_path):
+    """Through the impact, with links breaking, the projectile's, the elements' and the
+    contacts' energies plus the pair style's dissipation and the friction work stay the 100 J
+    of the start within 0.5 %; the friction work is the same at half the time step (a drag
+    too stiff for the step would book a work that halves with it); a restart at step 600
+    carries the friction work on."""
+    t = off_axis_block(tmp_path / "whole", 2e-8, 1200)
+    start = 0.5 * 0.02 * 100.0 ** 2
+    assert t["c_links[3]"][-1] > 0 and t["f_p[8]"][-1] > 0.03
+    np.testing.assert_allclose(t["v_total"], start, rtol=5e-3)
+    half = off_axis_block(tmp_path / "half", 1e-8, 2400)
+    assert half["f_p[8]"][-1] == pytest.approx(t["f_p[8]"][-1], rel=0.05)
+    first = off_axis_block(tmp_path / "first", 2e-8, 600, tail="write_restart half.restart\n")
+    mat = material(tmp_path / "second")
+    restart = tmp_path / "first" / "half.restart"
+    deck = f"""
+read_restart {restart}
+pair_style concrete gamma 1.5
+pair_coeff * * {mat}
+fix integrate all nve/sphere
+fix p all projectile axis z tip 0.003 0.001 1.2e-3 direction - diameter 0.01 crh 3 length 0.04 &
+    mass 0.02 velocity 100 material {mat} friction 0.1
+thermo_style custom step f_p[8]
+thermo_modify format float %.15g
+timestep 2e-8
+run 0
+"""
+    run_deck(deck, tmp_path / "second")
+    second = read_thermo(tmp_path / "second" / "log.lammps")[-1]
+    assert first["f_p[8]"][-1] > 0.0
+    assert second["f_p[8]"][0] == first["f_p[8]"][-1]
 
 
 @pytest.mark.parametrize("change, message", [

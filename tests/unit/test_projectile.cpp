@@ -92,10 +92,25 @@ TEST(Projectile, BadShapesStopWithTheValue)
 
 TEST(Projectile, FrictionIsCoulombBeyondTheSlipSpeed)
 {
-  EXPECT_DOUBLE_EQ(ConcreteDEM::projectile_friction(100.0, 0.1, 2.0, 0.01), 10.0);
-  EXPECT_DOUBLE_EQ(ConcreteDEM::projectile_friction(100.0, 0.1, 0.005, 0.01), 5.0);
-  EXPECT_DOUBLE_EQ(ConcreteDEM::projectile_friction(100.0, 0.0, 2.0, 0.01), 0.0);
-  EXPECT_DOUBLE_EQ(ConcreteDEM::projectile_friction(0.0, 0.1, 2.0, 0.01), 0.0);
+  const double big = 1e30;
+  EXPECT_DOUBLE_EQ(ConcreteDEM::projectile_friction(100.0, 0.1, 2.0, 0.01, big), 10.0);
+  EXPECT_DOUBLE_EQ(ConcreteDEM::projectile_friction(100.0, 0.1, 0.005, 0.01, big), 5.0);
+  EXPECT_DOUBLE_EQ(ConcreteDEM::projectile_friction(100.0, 0.0, 2.0, 0.01, big), 0.0);
+  EXPECT_DOUBLE_EQ(ConcreteDEM::projectile_friction(0.0, 0.1, 2.0, 0.01, big), 0.0);
+}
+
+TEST(Projectile, FrictionTakesAtMostHalfTheSlidingSpeedInAStep)
+{
+  // an element of 1e-5 kg sliding at 0.1 m/s, dt 1e-8 s: 50 N stop half of it in a step
+  // (2/7 of that if it rolls); Coulomb's 10 N is below, 1000 N above
+  const double m = 1e-5, vt = 0.1, dt = 1e-8;
+  EXPECT_DOUBLE_EQ(ConcreteDEM::friction_stop_force(m, vt, dt, false), 50.0);
+  EXPECT_DOUBLE_EQ(ConcreteDEM::friction_stop_force(m, vt, dt, true), 50.0 * 2.0 / 7.0);
+  const double stop = ConcreteDEM::friction_stop_force(m, vt, dt, false);
+  EXPECT_DOUBLE_EQ(ConcreteDEM::projectile_friction(100.0, 0.1, vt, 1e-3, stop), 10.0);
+  EXPECT_DOUBLE_EQ(ConcreteDEM::projectile_friction(1e4, 0.1, vt, 1e-3, stop), 50.0);
+  // the step it takes: dv = f dt / m = vt / 2 when capped
+  EXPECT_DOUBLE_EQ(ConcreteDEM::projectile_friction(1e4, 0.1, vt, 1e-3, stop) * dt / m, 0.5 * vt);
 }
 
 }    // namespace
