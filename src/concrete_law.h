@@ -426,6 +426,21 @@ inline Vec3 cap_shear(const Vec3 &trial, double Fs_max, double Ks, double &dissi
   return trial;
 }
 
+// cap_shear of the trial force of a step whose spring end moved by dUs (trial = the stored
+// force rotated - Ks dUs), with the energy dissipated over the step by the trapezoid rule: the
+// work of the mean of the stored and the new force over the step's displacement, less the
+// change of the elastic energy. That is the released energy of the return, (|trial|^2 -
+// |Fs|^2) / (2 Ks), plus 0.5 dUs . (trial - Fs): a spring sliding at its cap dissipates
+// cap x slip exactly, where the released energy alone adds 0.5 Ks |dUs|^2 a step (an excess
+// first order in the time step). Below the cap nothing is dissipated.
+inline Vec3 cap_shear(const Vec3 &trial, double Fs_max, double Ks, const Vec3 &dUs,
+                      double &dissipated)
+{
+  const Vec3 capped = cap_shear(trial, Fs_max, Ks, dissipated);
+  if (dissipated != 0.0) dissipated += 0.5 * dot(dUs, trial - capped);
+  return capped;
+}
+
 // Cap of a link: c S + Fn tan(phi_i), Fn = -N (compression positive).
 constexpr double link_shear_cap(double c, double surface, double N, double tan_phi_i)
 {

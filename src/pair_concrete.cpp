@@ -804,7 +804,8 @@ double PairConcrete::eval(const double filter_weight, double *counts)
               ? slip.damage(xs[FixConcreteLinks::X_SLIP], cohesion_intact * S, Ks)
               : 0.0;
           const double cohesion = cohesion_intact * (1.0 - slip_damage);
-          const Vec3 trial = trial_shear(Fs, dx, inv_r2, dt_shear * vt, Ks);
+          const Vec3 dUs = dt_shear * vt;
+          const Vec3 trial = trial_shear(Fs, dx, inv_r2, dUs, Ks);
           const double trial2 = dot(trial, trial);
           // the paper's cap unless an option of the cap applies to this link
           double cap;
@@ -831,7 +832,7 @@ double PairConcrete::eval(const double filter_weight, double *counts)
             dissipated_damage += 0.5 * N * u + shear_energy(trial, Ks);
             Fs = {0.0, 0.0, 0.0};
           } else {
-            Fs = cap_shear(trial, cap, Ks, dissipated_friction);
+            Fs = cap_shear(trial, cap, Ks, dUs, dissipated_friction);
             if (EVFLAG) energy = 0.5 * N * u + shear_energy(Fs, Ks);
             cap_now = cap;
           }
@@ -855,10 +856,11 @@ double PairConcrete::eval(const double filter_weight, double *counts)
           Fs = {0.0, 0.0, 0.0};    // separated: the shear history resets
           keep = state == FixConcreteLinks::BROKEN;
         } else {
-          const Vec3 trial = trial_shear(Fs, dx, inv_r2, dt_shear * vt, Ks);
+          const Vec3 dUs = dt_shear * vt;
+          const Vec3 trial = trial_shear(Fs, dx, inv_r2, dUs, Ks);
           double released;
           const double cap = contact_shear_cap(N, pl.tan_phi_c);
-          Fs = cap_shear(trial, cap, Ks, released);
+          Fs = cap_shear(trial, cap, Ks, dUs, released);
           dissipated_friction += released;
           if (EVFLAG || breaks) energy = 0.5 * N * (D - Dref) + shear_energy(Fs, Ks);
           contacts += 1.0;

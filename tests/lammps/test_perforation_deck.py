@@ -85,19 +85,18 @@ def test_a_projectile_through_the_slab_ends_the_run_out_of_it(tmp_path, slab):
     assert series[-1, 3] == pytest.approx(vr, rel=0.02)
     # the energy balance: what the projectile lost, 0.5 M (vs^2 - v^2), is the friction work
     # on it, its contacts' elastic energy, the elements' kinetic and elastic energy and the
-    # pair style's dissipation (series columns 8-15), within 3 % through the run (the
-    # pair style's friction tally is first order in the step: 0.9 / 1.9 / 4.2 % of it at 0.15 /
-    # 0.3 / 0.6 of the critical step here)
+    # pair style's dissipation (series columns 8-15), within 0.5 % through the run (-0.1 %
+    # at the end here)
     mass = 0.5
     lost = 0.5 * mass * (1500.0 ** 2 - series[:, 3] ** 2)
     np.testing.assert_allclose(series[:, 8], 0.5 * mass * series[:, 3] ** 2, rtol=1e-9)
     went = series[:, 9:16].sum(axis=1)
     assert lost[-1] > 0.1 * 0.5 * mass * 1500.0 ** 2 and series[-1, 9] > 0 and series[-1, 14] > 0
-    np.testing.assert_allclose(went, lost, atol=0.03 * lost[-1])
+    np.testing.assert_allclose(went, lost, atol=0.005 * lost[-1])
     m = re.search(r"^energy: the projectile lost (\S+) J; .* balance (\S+) J$", log, re.M)
     assert m, log[-2000:]
     assert float(m.group(1)) == pytest.approx(lost[-1], rel=1e-3)
-    assert abs(float(m.group(2))) < 0.03 * lost[-1]
+    assert abs(float(m.group(2))) < 0.005 * lost[-1]
     with pytest.raises(LammpsError) as err:
         shot(tmp_path / "bad", slab, stop_fraction=1.0)
     assert "stop_fraction 1.0: must be in [0, 1)" in err.value.log

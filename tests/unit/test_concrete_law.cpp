@@ -227,6 +227,28 @@ TEST(ShearLaw, DissipationOfTheReturnToTheCap)
   EXPECT_DOUBLE_EQ(released, shear_energy(Fs, Ks));    // a cap of zero releases it all
 }
 
+// With the step's displacement, the return books the trapezoid rule's dissipation: cap x slip
+// exactly for a spring sliding at its cap; for a cap that drops from F0 to F1 while the end
+// moves by du, the mean force's work less the elastic energy given back; nothing below the cap.
+TEST(ShearLaw, DissipationOverAStepByTheTrapezoidRule)
+{
+  const double Ks = 1.0e8, cap = 50.0, du = 1e-8;
+  const Vec3 n = {1.0, 0.0, 0.0};
+  const Vec3 Fs = {0.0, -cap, 0.0}, dUs = {0.0, du, 0.0};
+  const Vec3 trial = trial_shear(Fs, n, dUs, Ks);
+  double d = -1.0;
+  const Vec3 capped = cap_shear(trial, cap, Ks, dUs, d);
+  EXPECT_EQ(capped.y, cap_shear(trial, cap).y);
+  EXPECT_NEAR(d, cap * du, 1e-12 * cap * du);
+  // the cap drops to 20 while the end moves: work 0.5 (50 + 20) du, elastic energy 50^2 -> 20^2
+  const Vec3 dropped = cap_shear(trial, 20.0, Ks, dUs, d);
+  EXPECT_DOUBLE_EQ(dropped.y, -20.0);
+  const double expected = 0.5 * (cap + 20.0) * du + (cap * cap - 400.0) / (2 * Ks);
+  EXPECT_NEAR(d, expected, 1e-12 * expected);
+  cap_shear(trial, 2.0 * cap, Ks, dUs, d);
+  EXPECT_EQ(d, 0.0);
+}
+
 // Shear rupture: the trial force reaches the cap, or the cap is not positive.
 TEST(ShearLaw, ShearRuptureWhereTheTrialForceReachesTheCap)
 {
