@@ -205,3 +205,30 @@ def test_forrestal_nose_factor_s_and_the_tunnel_resistance_of_a_synthetic_run(tm
     md = (tmp_path / "f.md").read_text()
     s_fc = pf.forrestal_s(48e6) * 48e6
     assert f"| 912 +- 0 | {r0 / 48e6:.1f} | {r0 / s_fc:.2f} |" in md
+
+
+def test_the_energy_balance_of_a_run_s_series(tmp_path):
+    """pf.energy_balance: the projectile of 0.5 kg at 600 m/s (90 kJ) slows to 200 m/s (10 kJ
+    left, 80 kJ lost); the last row's terms, 20 / 1 / 10 / 2 / 3 / 4 / 39 kJ, sum to 79 kJ:
+    the error is -1 kJ. A series without the energy columns gives None; cdem perforation
+    --runs tabulates the shares in % of the 80 kJ."""
+    def row(step, v, terms):
+        return [step, 1e-7 * step, 0.1, v, -1e5, 0.01, 3, 100, 0.25 * v * v] + list(terms)
+    terms = [20e3, 1e3, 10e3, 2e3, 3e3, 4e3, 39e3]
+    rows = [row(10, 600.0, [0.0] * 7), row(20, 400.0, [5e3] * 7), row(30, 200.0, terms)]
+    lost, parts, error = pf.energy_balance(rows)
+    assert lost == pytest.approx(80e3, rel=1e-12)
+    assert parts["friction on the projectile"] == 20e3 and parts["friction in the slab"] == 39e3
+    assert error == pytest.approx(-1e3, rel=1e-9)
+    assert pf.energy_balance([r[:8] for r in rows]) is None
+    (tmp_path / "slab-600-held.txt").write_text(
+        "# Time-averaged data for fix series\n"
+        + "\n".join(" ".join(repr(x) for x in r) for r in rows) + "\n")
+    (tmp_path / "slab-600-held.log").write_text(
+        "perforation: striking 600 m/s, residual 200 m/s, depth 0.2 m, supports held, 30 steps, "
+        "0.001 s, out of the slab yes\n")
+    proc = perforation(tmp_path, "--runs", "slab-600-held.log", "--out", "e")
+    assert proc.returncode == 0, proc.stderr
+    md = (tmp_path / "e.md").read_text()
+    # friction on it 25 %, in the slab 48.8 %, damage 5 %, kinetic 15 %, elastic 5 %, -1.25 %
+    assert "| slab-600-held | 600 | 80.0 | 25.0 | 48.8 | 5.0 | 15.0 | 5.0 | -1.25 |" in md, md

@@ -232,3 +232,29 @@ def tunnel_resistance(travelled, speed, force, diameter, thickness, rho, crh, ma
     mean = float(np.average(r, weights=w))
     std = float(np.sqrt(np.average((r - mean) ** 2, weights=w)))
     return mean, std, float(np.average(speed[m], weights=w)), float(w.sum())
+
+
+# the energy columns of in.slab's series (after step, time, tip, speed, force, depth,
+# contacts, broken links): the projectile's kinetic energy, then where its loss went
+ENERGY_COLUMNS = 8
+ENERGY_TERMS = ("friction on the projectile", "its contacts' elastic energy",
+                "the elements' motion", "the elements' rotation", "elastic energy in the slab",
+                "damage", "friction in the slab")
+
+
+def energy_balance(rows):
+    """Where the projectile's kinetic energy went in a run, from the last row of in.slab's
+    series (columns ENERGY_COLUMNS on: the projectile's kinetic energy, then ENERGY_TERMS):
+    (lost, {term: energy}, error), with lost = K0 - K, K0 = 0.5 M v0^2 of the first row's
+    speed and the mass M = 2 K / v^2 of that row, and error = sum of the terms - lost."""
+    rows = np.asarray(rows, dtype=float)
+    if rows.ndim != 2 or rows.shape[1] < ENERGY_COLUMNS + 1 + len(ENERGY_TERMS):
+        return None
+    first, last = rows[0], rows[-1]
+    k, v = first[ENERGY_COLUMNS], first[3]
+    if not v > 0.0:
+        return None
+    lost = k - last[ENERGY_COLUMNS]
+    terms = dict(zip(ENERGY_TERMS, last[ENERGY_COLUMNS + 1:ENERGY_COLUMNS + 1 + len(ENERGY_TERMS)]))
+    return lost, terms, sum(terms.values()) - lost
+

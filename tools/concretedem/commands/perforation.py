@@ -122,6 +122,19 @@ def run_resistance(log):
                                 h["thickness"], h["rho"], h["crh"])
 
 
+def run_energy(log):
+    """pf.energy_balance of the run of a log from its series (PREFIX.txt beside PREFIX.log),
+    or None without one or without its energy columns."""
+    series = log.with_suffix(".txt")
+    if not series.is_file():
+        return None
+    try:
+        data = np.loadtxt(series, comments="#", ndmin=2)
+    except ValueError as e:
+        raise InputError(f"{series}: not a series of in.slab ({e})") from None
+    return pf.energy_balance(data)
+
+
 def bracket_sentence(lo, hi):
     """The sentence of the ballistic limit's bracket (pf.ballistic_bracket)."""
     if lo is not None and hi is not None:
@@ -191,12 +204,25 @@ def run(a):
     if a.runs:
         s_fc = pf.forrestal_s(h["fc"]) * h["fc"]
         n_ogive = pf.ogive_nose_factor(h["crh"])
-        crater_rows, resistance_rows = [], []
+        crater_rows, resistance_rows, energy_rows = [], [], []
         for v, log in zip(shots[0], shots[3]):
             c = run_craters(log)
             crater_rows.append({"run": log.stem, "striking velocity (m/s)": f"{v:g}",
                                 "entrance crater (mm)": "" if c is None else f"{1e3 * c[0]:.0f}",
                                 "exit crater (mm)": "" if c is None else f"{1e3 * c[1]:.0f}"})
+            e = run_energy(log)
+            if e is not None:
+                lost, terms, error = e
+                row = {"run": log.stem, "striking velocity (m/s)": f"{v:g}",
+                       "lost by the projectile (kJ)": f"{lost / 1e3:.1f}"}
+                for name in ("friction on the projectile", "friction in the slab", "damage"):
+                    row[f"{name} (%)"] = f"{100 * terms[name] / lost:.1f}"
+                moving = terms["the elements' motion"] + terms["the elements' rotation"]
+                row["the elements' kinetic energy (%)"] = f"{100 * moving / lost:.1f}"
+                elastic = terms["its contacts' elastic energy"] + terms["elastic energy in the slab"]
+                row["elastic (%)"] = f"{100 * elastic / lost:.1f}"
+                row["balance error (%)"] = f"{100 * error / lost:+.2f}"
+                energy_rows.append(row)
             r = run_resistance(log)
             resistance_rows.append({
                 "run": log.stem, "striking velocity (m/s)": f"{v:g}",
@@ -211,6 +237,11 @@ def run(a):
             f"for CRH {h['crh']:g}, against Forrestal's S fc = {s_fc / 1e6:.0f} MPa (S = 82.6 "
             f"fc^-0.544 = {pf.forrestal_s(h['fc']):.1f}, Frew et al. 1998):\n\n"
             + markdown_table(resistance_rows) + "\n")
+        if energy_rows:
+            resistance_text += (
+                "\nWhere the projectile's kinetic energy went (at the run's end, in % of what "
+                "it lost; the balance error is the sum's excess over that):\n\n"
+                + markdown_table(energy_rows) + "\n")
         crater_text = ("\nCraters (elements within 10 mm of a face, rings of 2.5 mm: the "
                        "outermost ring from the axis on with more than half of them damaged "
                        "0.5 or moved by 5 mm):\n\n" + markdown_table(crater_rows) + "\n"
