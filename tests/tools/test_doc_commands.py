@@ -332,7 +332,7 @@ def test_the_laboratories_make_results_run_commands_that_parse(lab):
     assert proc.returncode == 0, proc.stderr
     lines = proc.stdout.splitlines()
     runs = sum("in.shpb" in ln or "in.spall" in ln or "-var vs" in ln for ln in lines)
-    assert runs == {"shpb": 15, "spalling": 8, "perforation": 11}[lab]
+    assert runs == {"shpb": 15, "spalling": 8, "perforation": 9}[lab]
     problems = []
     for line in lines:
         folder, *words = shlex.split(line)
