@@ -101,8 +101,19 @@ def test_cdem_perforation_reads_the_runs_summary_lines(tmp_path):
         "steps, 0.0012 s, out of the slab no\n")
     proc = perforation(tmp_path, "--runs", "inside.log", "slab-606.log", "slab-434.log",
                        "--out", "i")
+    # faster than 5 % of its striking velocity: it has not stopped, the run ended at tend:
+    # undecided, left out of the fits and the bracket
     assert proc.returncode == 0 and "still in the slab" in proc.stdout
-    assert "| 749 | 615 | 659 | 0 |" in (tmp_path / "i.md").read_text()
+    md = (tmp_path / "i.md").read_text()
+    assert "| 749 | 615 | 659 | in the slab at the end, moving at 47 |" in md
+    assert "between 434 m/s" not in md and "below 434 m/s (every shot perforated)" in md
+    (tmp_path / "stopped.log").write_text(
+        "perforation: striking 749 m/s, residual 20.1 m/s, depth 0.09 m, supports held, 10 "
+        "steps, 0.0012 s, out of the slab no\n")
+    proc = perforation(tmp_path, "--runs", "stopped.log", "slab-606.log", "slab-434.log",
+                       "--out", "s")
+    assert proc.returncode == 0 and "stopped in the slab" in proc.stdout
+    assert "| 749 | 615 | 659 | 0 |" in (tmp_path / "s.md").read_text()
     (tmp_path / "through.log").write_text(
         "perforation: striking 749 m/s, residual 46.6 m/s, depth 0.25 m, supports held, 10 "
         "steps, 0.003 s, out of the slab through\n")

@@ -60,11 +60,18 @@ def read_shots(path):
     return striking, residual, times
 
 
+# in.slab's default stop_fraction: a projectile in the slab at the end of its run faster than
+# this fraction of its striking velocity has not stopped (the run reached tend)
+STOP_FRACTION = 0.05
+
+
 def read_runs(paths):
-    """(striking, residual, run times) of in.slab logs: the 'perforation: striking V m/s,
-    residual V m/s' line and the sum of the runs' 'Loop time' (wall seconds times ranks is
-    not counted: the wall time). A log without the line is an error naming it (a run that
-    did not finish)."""
+    """(striking, residual, run times, paths, moving) of in.slab logs: the 'perforation:
+    striking V m/s, residual V m/s' line and the sum of the runs' 'Loop time' (wall seconds
+    times ranks is not counted: the wall time). moving: for a projectile still in the slab at
+    the end of the run faster than in.slab's stop_fraction (5 %) of its striking velocity
+    (so not stopped: the run reached its tend), that speed; None otherwise. A log without the
+    line is an error naming it (a run that did not finish)."""
     import re
     rows = []
     for path in paths:
@@ -77,18 +84,24 @@ def read_runs(paths):
         # a projectile still in the slab at the end of the run has not perforated it (yet);
         # one whose tip is through the exit face, still moving, has (at that speed)
         inside = re.findall(r"^perforation: .*out of the slab (yes|through|no)\s*$", text, re.M)
-        if inside and inside[-1] == "no":
-            print(f"{path}: the projectile is still in the slab at the end of the run (speed "
-                  f"{vr:g} m/s): counted as not perforating")
+        moving = None
+        if inside and inside[-1] == "no" and vr > STOP_FRACTION * vs:
+            print(f"{path}: the projectile is still in the slab at the end of the run, moving "
+                  f"at {vr:g} m/s: undecided, left out of the fits and the bracket")
+            moving = vr
+            vr = 0.0
+        elif inside and inside[-1] == "no":
+            print(f"{path}: the projectile stopped in the slab (speed {vr:g} m/s): counted as "
+                  "not perforating")
             vr = 0.0
         elif inside and inside[-1] == "through":
             print(f"{path}: at the end of the run the projectile's tip is through the exit face "
                   f"and it still moves (fragments on it): counted as perforating at {vr:g} m/s")
         loops = [float(t) for t in re.findall(r"^Loop time of (\S+) on", text, re.M)]
-        rows.append((vs, vr, sum(loops) if loops else None, Path(path)))
+        rows.append((vs, vr, sum(loops) if loops else None, Path(path), moving))
     rows.sort(key=lambda r: r[0])
     return (np.array([r[0] for r in rows]), np.array([r[1] for r in rows]),
-            [r[2] for r in rows], [r[3] for r in rows])
+            [r[2] for r in rows], [r[3] for r in rows], [r[4] for r in rows])
 
 
 def run_craters(log):
@@ -179,14 +192,21 @@ def run(a):
     if a.shots or a.runs:
         shots = read_shots(a.shots) if a.shots else read_runs(a.runs)
         s_vs, s_vr, s_t = shots[:3]
+        moving = shots[4] if len(shots) > 4 else [None] * len(s_vs)
         header += ["predicted (m/s)", "run time (s)"]
-        by_v = {v: (r, t) for v, r, t in zip(s_vs, s_vr, s_t)}
+        cells = ["" if r is None else (f"{r:.0f}" if m is None else
+                                       f"in the slab at the end, moving at {m:.0f}")
+                 for r, m in zip(s_vr, moving)]
+        by_v = {v: (c, t) for v, c, t in zip(s_vs, cells, s_t)}
         for row, v in zip(rows, vs):
-            r, t = by_v.get(v, (None, None))
-            row += ["" if r is None else f"{r:.0f}", "" if t is None else f"{t:.0f}"]
-        for v, r, t in zip(s_vs, s_vr, s_t):
+            c, t = by_v.get(v, ("", None))
+            row += [c, "" if t is None else f"{t:.0f}"]
+        for v, c, t in zip(s_vs, cells, s_t):
             if v not in set(vs):
-                rows.append([f"{v:g}", "", "", f"{r:.0f}", "" if t is None else f"{t:.0f}"])
+                rows.append([f"{v:g}", "", "", c, "" if t is None else f"{t:.0f}"])
+        # an undecided shot (still moving in the slab at the end) enters no fit or bracket
+        decided = np.array([m is None for m in moving], dtype=bool)
+        s_vs, s_vr = s_vs[decided], s_vr[decided]
         # a, p and v_bl need three perforating shots; with fewer, v_bl alone with the rigid
         # projectile's a = 1, p = 2 (Recht and Ipson), as for the formula
         n_perforating = np.count_nonzero(s_vr > 0)
