@@ -117,10 +117,10 @@ def run_craters(log):
     return pf.craters(frames)
 
 
-def run_resistance(log):
-    """Forrestal's tunnel resistance (pf.tunnel_resistance) of the run of a log from its
-    series (PREFIX.txt beside PREFIX.log: step, time, tip, speed, axial force, travelled,
-    ...), or None without one."""
+def run_series(log):
+    """The series of the run of a log (PREFIX.txt beside PREFIX.log: step, time, tip, speed,
+    axial force, travelled, contacts, broken links, then the energy columns), or None
+    without one."""
     series = log.with_suffix(".txt")
     if not series.is_file():
         return None
@@ -129,23 +129,19 @@ def run_resistance(log):
     except ValueError as e:
         raise InputError(f"{series}: not a series of in.slab ({e})") from None
     if data.shape[1] < 6:
-        raise InputError(f"{series}: {data.shape[1]} columns, in.slab's series has 8")
+        raise InputError(f"{series}: {data.shape[1]} columns, in.slab's series has "
+                         f"{pf.ENERGY_COLUMNS + 1 + len(pf.ENERGY_TERMS)}")
+    return data
+
+
+def run_resistance(data):
+    """Forrestal's tunnel resistance (pf.tunnel_resistance) of a run's series (run_series),
+    or None without one."""
+    if data is None:
+        return None
     h = pf.HANCHAK_48
     return pf.tunnel_resistance(data[:, 5], data[:, 3], data[:, 4], h["diameter"],
                                 h["thickness"], h["rho"], h["crh"])
-
-
-def run_energy(log):
-    """pf.energy_balance of the run of a log from its series (PREFIX.txt beside PREFIX.log),
-    or None without one or without its energy columns."""
-    series = log.with_suffix(".txt")
-    if not series.is_file():
-        return None
-    try:
-        data = np.loadtxt(series, comments="#", ndmin=2)
-    except ValueError as e:
-        raise InputError(f"{series}: not a series of in.slab ({e})") from None
-    return pf.energy_balance(data)
 
 
 def bracket_sentence(lo, hi):
@@ -230,7 +226,8 @@ def run(a):
             crater_rows.append({"run": log.stem, "striking velocity (m/s)": f"{v:g}",
                                 "entrance crater (mm)": "" if c is None else f"{1e3 * c[0]:.0f}",
                                 "exit crater (mm)": "" if c is None else f"{1e3 * c[1]:.0f}"})
-            e = run_energy(log)
+            data = run_series(log)
+            e = None if data is None else pf.energy_balance(data)
             if e is not None:
                 lost, terms, error = e
                 row = {"run": log.stem, "striking velocity (m/s)": f"{v:g}",
@@ -243,7 +240,7 @@ def run(a):
                 row["elastic (%)"] = f"{100 * elastic / lost:.1f}"
                 row["balance error (%)"] = f"{100 * error / lost:+.2f}"
                 energy_rows.append(row)
-            r = run_resistance(log)
+            r = run_resistance(data)
             resistance_rows.append({
                 "run": log.stem, "striking velocity (m/s)": f"{v:g}",
                 "depth averaged over (mm)": "" if r is None else f"{1e3 * r[3]:.0f}",
