@@ -197,13 +197,10 @@ def test_a_block_hit_on_one_and_two_ranks_gives_the_same_projectile(tmp_path):
         np.testing.assert_allclose(two[key], one[key], rtol=1e-9, atol=1e-9 * np.abs(one[key]).max())
 
 
-def test_a_restart_continues_the_projectile(tmp_path):
-    """Without friction the forces depend on positions only: a run continued from a restart
-    file follows the uninterrupted one to round-off. (With friction the setup of the second
-    run evaluates the friction with the full-step velocities where the uninterrupted run used
-    the half-step ones, and the runs part by that.)"""
-    straight = block(tmp_path / "straight", friction=0.0)[-1]
-    block(tmp_path / "first", tail="run 600\nwrite_restart half.restart\n", friction=0.0)
+def continued(tmp_path, tip_xy, friction, columns, run):
+    """The block's run continued in tmp_path/second from tmp_path/first/half.restart, the
+    projectile defined again (tip at TIP_XY, 1.2 mm up, FRICTION), thermo COLUMNS, then RUN;
+    its thermo."""
     mat = material(tmp_path / "second")
     restart = tmp_path / "first" / "half.restart"
     deck = f"""
@@ -211,16 +208,26 @@ read_restart {restart}
 pair_style concrete gamma 1.5
 pair_coeff * * {mat}
 fix integrate all nve/sphere
-fix p all projectile axis z tip 0 0 1.2e-3 direction - diameter 0.01 crh 3 length 0.04 &
-    mass 0.02 velocity 100 material {mat} friction 0.0
-thermo_style custom step f_p[1] f_p[2] f_p[3] f_p[4] f_p[5]
+fix p all projectile axis z tip {tip_xy} 1.2e-3 direction - diameter 0.01 crh 3 length 0.04 &
+    mass 0.02 velocity 100 material {mat} friction {friction!r}
+thermo_style custom step {columns}
 thermo_modify format float %.15g
-thermo 25
 timestep 2e-8
-run 600
+{run}
 """
     run_deck(deck, tmp_path / "second")
-    second = read_thermo(tmp_path / "second" / "log.lammps")[-1]
+    return read_thermo(tmp_path / "second" / "log.lammps")[-1]
+
+
+def test_a_restart_continues_the_projectile(tmp_path):
+    """Without friction the forces depend on positions only: a run continued from a restart
+    file follows the uninterrupted one to round-off. (With friction the setup of the second
+    run evaluates the friction with the full-step velocities where the uninterrupted run used
+    the half-step ones, and the runs part by that.)"""
+    straight = block(tmp_path / "straight", friction=0.0)[-1]
+    block(tmp_path / "first", tail="run 600\nwrite_restart half.restart\n", friction=0.0)
+    second = continued(tmp_path, "0 0", 0.0, "f_p[1] f_p[2] f_p[3] f_p[4] f_p[5]",
+                       "thermo 25\nrun 600")
     assert second["Step"][-1] == 1200
     assert second["f_p[4]"][0] == pytest.approx(100 * 600 * 2e-8, rel=0.2)   # travelled
     for key in ("f_p[1]", "f_p[2]"):
@@ -254,22 +261,7 @@ def test_a_block_hit_with_friction_keeps_its_energy_and_restarts_its_friction_wo
     half = off_axis_block(tmp_path / "half", 1e-8, 2400)
     assert half["f_p[8]"][-1] == pytest.approx(t["f_p[8]"][-1], rel=0.05)
     first = off_axis_block(tmp_path / "first", 2e-8, 600, tail="write_restart half.restart\n")
-    mat = material(tmp_path / "second")
-    restart = tmp_path / "first" / "half.restart"
-    deck = f"""
-read_restart {restart}
-pair_style concrete gamma 1.5
-pair_coeff * * {mat}
-fix integrate all nve/sphere
-fix p all projectile axis z tip 0.003 0.001 1.2e-3 direction - diameter 0.01 crh 3 length 0.04 &
-    mass 0.02 velocity 100 material {mat} friction 0.1
-thermo_style custom step f_p[8]
-thermo_modify format float %.15g
-timestep 2e-8
-run 0
-"""
-    run_deck(deck, tmp_path / "second")
-    second = read_thermo(tmp_path / "second" / "log.lammps")[-1]
+    second = continued(tmp_path, "0.003 0.001", 0.1, "f_p[8]", "run 0")
     assert first["f_p[8]"][-1] > 0.0
     assert second["f_p[8]"][0] == first["f_p[8]"][-1]
 
