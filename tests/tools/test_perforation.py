@@ -96,31 +96,29 @@ def test_cdem_perforation_reads_the_runs_summary_lines(tmp_path):
     assert "predicted (a = 1, p = 2 held: fewer than three perforating shots) | 1.000 | 2.000" in md
     assert ("between 301 m/s (the fastest shot that stopped) and 434 m/s (the slowest that "
             "perforated)") in md
-    (tmp_path / "inside.log").write_text(
-        "perforation: striking 749 m/s, residual 47.3 m/s, depth 0.16 m, supports held, 10 "
-        "steps, 0.0012 s, out of the slab no\n")
-    proc = perforation(tmp_path, "--runs", "inside.log", "slab-606.log", "slab-434.log",
-                       "--out", "i")
+
+    def shot_749(name, vr, depth, t, ending):
+        """a 749 m/s run's summary line beside the 606 and 434 m/s runs: the cdem process
+        and its table"""
+        (tmp_path / f"{name}.log").write_text(
+            f"perforation: striking 749 m/s, residual {vr} m/s, depth {depth} m, supports held, "
+            f"10 steps, {t} s, out of the slab {ending}\n")
+        proc = perforation(tmp_path, "--runs", f"{name}.log", "slab-606.log", "slab-434.log",
+                           "--out", name[0])
+        return proc, (tmp_path / f"{name[0]}.md").read_text()
+
     # faster than 5 % of its striking velocity: it has not stopped, the run ended at tend:
     # undecided, left out of the fits and the bracket
+    proc, md = shot_749("inside", 47.3, 0.16, 0.0012, "no")
     assert proc.returncode == 0 and "still in the slab" in proc.stdout
-    md = (tmp_path / "i.md").read_text()
     assert "| 749 | 615 | 659 | in the slab at the end, moving at 47 |" in md
     assert "between 434 m/s" not in md and "below 434 m/s (every shot perforated)" in md
-    (tmp_path / "stopped.log").write_text(
-        "perforation: striking 749 m/s, residual 20.1 m/s, depth 0.09 m, supports held, 10 "
-        "steps, 0.0012 s, out of the slab no\n")
-    proc = perforation(tmp_path, "--runs", "stopped.log", "slab-606.log", "slab-434.log",
-                       "--out", "s")
+    proc, md = shot_749("stopped", 20.1, 0.09, 0.0012, "no")
     assert proc.returncode == 0 and "stopped in the slab" in proc.stdout
-    assert "| 749 | 615 | 659 | 0 |" in (tmp_path / "s.md").read_text()
-    (tmp_path / "through.log").write_text(
-        "perforation: striking 749 m/s, residual 46.6 m/s, depth 0.25 m, supports held, 10 "
-        "steps, 0.003 s, out of the slab through\n")
-    proc = perforation(tmp_path, "--runs", "through.log", "slab-606.log", "slab-434.log",
-                       "--out", "t")
+    assert "| 749 | 615 | 659 | 0 |" in md
+    proc, md = shot_749("through", 46.6, 0.25, 0.003, "through")
     assert proc.returncode == 0 and "counted as perforating at 46.6 m/s" in proc.stdout
-    assert "| 749 | 615 | 659 | 47 |" in (tmp_path / "t.md").read_text()
+    assert "| 749 | 615 | 659 | 47 |" in md
     (tmp_path / "unfinished.log").write_text("Loop time of 1 on 1 procs\n")
     proc = perforation(tmp_path, "--runs", "unfinished.log")
     assert proc.returncode == 2 and "unfinished.log: no 'perforation: striking" in proc.stderr
