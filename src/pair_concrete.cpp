@@ -842,10 +842,13 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       bool keep = true;
       if (state == FixConcreteLinks::BROKEN || state == FixConcreteLinks::CONTACT) {
         // contact only (Section 4); a broken link keeps the reference min(D0, Ra + Rb)
-        const double Dref =
+        double Dref =
             contact_reference_distance(rsum, state == FixConcreteLinks::BROKEN, l.d0, reclose[law]);
         const double Kn = pl.kn_scale * S / Dref;
         const double Ks = pl.ratio * Kn;
+        // a crushed link's contact starts from its compacted rest length
+        if (state == FixConcreteLinks::BROKEN && crushing[law].active())
+          Dref = compacted_reference_distance(Dref, l.d0, xs[FixConcreteLinks::X_CRUSH]);
         N = contact_normal_force(D, Dref, Kn);
         if (!breaks) {
           Ks_now = Ks;
@@ -1126,6 +1129,7 @@ void PairConcrete::estimate_critical_timestep()
   const bool periodic = domain->xperiodic || domain->yperiodic || domain->zperiodic;
   for (int i = 0; i < nlocal; i++) {
     const Link *block = links->links_of(i);
+    const double *xs = links->extras_of(i);
     for (int k = 0; k < links->npartner[i]; k++) {
       const Link &l = block[k];
       int j = atom->map(l.partner);
@@ -1139,7 +1143,11 @@ void PairConcrete::estimate_critical_timestep()
       if (l.state == FixConcreteLinks::BROKEN || l.state == FixConcreteLinks::CONTACT) {
         dref = contact_reference_distance(rsum, l.state == FixConcreteLinks::BROKEN, l.d0,
                                           reclose[law]);
-        if (D >= dref) continue;    // not touching
+        double touch = dref;
+        if (l.state == FixConcreteLinks::BROKEN && crushing[law].active() && xs)
+          touch = compacted_reference_distance(
+              dref, l.d0, xs[k * links->slot_extra + FixConcreteLinks::X_CRUSH]);
+        if (D >= touch) continue;    // not touching
       }
       const PairLaw &pl = pair_law[law];
       const double Kn = pl.kn_scale * interaction_surface(radius[i], radius[j]) / dref;
@@ -1304,8 +1312,10 @@ void PairConcrete::link_view(int i, int k, LinkView &view)
   } else {
     const bool was_linked = l.state == FixConcreteLinks::BROKEN;
     const double Dref = contact_reference_distance(rsum, was_linked, l.d0, reclose[law]);
-    view.N = contact_normal_force(view.D, Dref, pl.kn_scale * S / Dref);
-    if (view.D < Dref) view.Kn = pl.kn_scale * S / Dref;
+    const double touch =
+        was_linked && crushing[law].active() ? compacted_reference_distance(Dref, l.d0, u_p) : Dref;
+    view.N = contact_normal_force(view.D, touch, pl.kn_scale * S / Dref);
+    if (view.D < touch) view.Kn = pl.kn_scale * S / Dref;
   }
   view.Ks = pl.ratio * view.Kn;
 }
