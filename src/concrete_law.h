@@ -628,15 +628,6 @@ constexpr double contact_reference_distance(double radius_sum, bool was_linked, 
   return was_linked && D0 < radius_sum ? D0 : radius_sum;
 }
 
-// The contact a crushed link becomes (Crushing): its reference distance Dref, shortened to the
-// link's compacted rest length D0 + u_p (u_p <= 0) where that is shorter, so that a link that
-// breaks under compression hands its compressive force over to the contact, and no more. The
-// contact's stiffness stays that of Dref.
-constexpr double compacted_reference_distance(double Dref, double D0, double u_p)
-{
-  return D0 + u_p < Dref ? D0 + u_p : Dref;
-}
-
 /* ---------------------------------------------------------------------
    Local rate law on the tensile strength (Section 5, Eq. 10-12)
 ------------------------------------------------------------------------ */

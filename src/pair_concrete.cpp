@@ -842,13 +842,15 @@ double PairConcrete::eval(const double filter_weight, double *counts)
       bool keep = true;
       if (state == FixConcreteLinks::BROKEN || state == FixConcreteLinks::CONTACT) {
         // contact only (Section 4); a broken link keeps the reference min(D0, Ra + Rb)
-        double Dref =
-            contact_reference_distance(rsum, state == FixConcreteLinks::BROKEN, l.d0, reclose[law]);
+        const bool was_linked = state == FixConcreteLinks::BROKEN;
+        double Dref = contact_reference_distance(rsum, was_linked, l.d0, reclose[law]);
         const double Kn = pl.kn_scale * S / Dref;
         const double Ks = pl.ratio * Kn;
-        // a crushed link's contact starts from its compacted rest length
-        if (state == FixConcreteLinks::BROKEN && crushing[law].active())
-          Dref = compacted_reference_distance(Dref, l.d0, xs[FixConcreteLinks::X_CRUSH]);
+        // a crushed link's contact starts from its compacted rest length D0 + u_p (its
+        // stiffness stays that of the uncompacted reference)
+        if (crushing[law].active() && xs[FixConcreteLinks::X_CRUSH] < 0.0)
+          Dref = contact_reference_distance(rsum, was_linked, l.d0 + xs[FixConcreteLinks::X_CRUSH],
+                                            reclose[law]);
         N = contact_normal_force(D, Dref, Kn);
         if (!breaks) {
           Ks_now = Ks;
@@ -1141,13 +1143,14 @@ void PairConcrete::estimate_critical_timestep()
       const int law = type[i] * ntypes1 + type[j];
       double dref = l.d0;
       if (l.state == FixConcreteLinks::BROKEN || l.state == FixConcreteLinks::CONTACT) {
-        dref = contact_reference_distance(rsum, l.state == FixConcreteLinks::BROKEN, l.d0,
-                                          reclose[law]);
-        double touch = dref;
-        if (l.state == FixConcreteLinks::BROKEN && crushing[law].active() && xs)
-          touch = compacted_reference_distance(
-              dref, l.d0, xs[k * links->slot_extra + FixConcreteLinks::X_CRUSH]);
-        if (D >= touch) continue;    // not touching
+        const bool was_linked = l.state == FixConcreteLinks::BROKEN;
+        dref = contact_reference_distance(rsum, was_linked, l.d0, reclose[law]);
+        // touching from a crushed link's compacted rest length D0 + u_p on
+        const double u_p = crushing[law].active() && xs
+            ? xs[k * links->slot_extra + FixConcreteLinks::X_CRUSH]
+            : 0.0;
+        if (D >= contact_reference_distance(rsum, was_linked, l.d0 + u_p, reclose[law]))
+          continue;    // not touching
       }
       const PairLaw &pl = pair_law[law];
       const double Kn = pl.kn_scale * interaction_surface(radius[i], radius[j]) / dref;
@@ -1312,8 +1315,8 @@ void PairConcrete::link_view(int i, int k, LinkView &view)
   } else {
     const bool was_linked = l.state == FixConcreteLinks::BROKEN;
     const double Dref = contact_reference_distance(rsum, was_linked, l.d0, reclose[law]);
-    const double touch =
-        was_linked && crushing[law].active() ? compacted_reference_distance(Dref, l.d0, u_p) : Dref;
+    // from a crushed link's compacted rest length D0 + u_p on
+    const double touch = contact_reference_distance(rsum, was_linked, l.d0 + u_p, reclose[law]);
     view.N = contact_normal_force(view.D, touch, pl.kn_scale * S / Dref);
     if (view.D < touch) view.Kn = pl.kn_scale * S / Dref;
   }

@@ -141,11 +141,10 @@ TEST(Contact, CompressionOnlyAboutReferenceDistance)
   EXPECT_DOUBLE_EQ(contact_reference_distance(2e-3, true, 1.8e-3), 1.8e-3);
   EXPECT_DOUBLE_EQ(contact_reference_distance(2e-3, true, 2.5e-3), 2e-3);
   EXPECT_DOUBLE_EQ(contact_reference_distance(2e-3, false, 1.8e-3), 2e-3);
-  // a crushed link's contact: its compacted rest length D0 + u_p where shorter than Dref
-  EXPECT_DOUBLE_EQ(compacted_reference_distance(1.8e-3, 1.8e-3, 0.0), 1.8e-3);
-  EXPECT_DOUBLE_EQ(compacted_reference_distance(1.8e-3, 1.8e-3, -0.1e-3), 1.7e-3);
-  EXPECT_DOUBLE_EQ(compacted_reference_distance(2e-3, 2.5e-3, -0.2e-3), 2e-3);
-  EXPECT_DOUBLE_EQ(compacted_reference_distance(2e-3, 2.5e-3, -0.6e-3), 1.9e-3);
+  // a crushed link's contact: from its compacted rest length D0 + u_p where shorter
+  EXPECT_DOUBLE_EQ(contact_reference_distance(2e-3, true, 1.8e-3 - 0.1e-3), 1.7e-3);
+  EXPECT_DOUBLE_EQ(contact_reference_distance(2e-3, true, 2.5e-3 - 0.2e-3), 2e-3);
+  EXPECT_DOUBLE_EQ(contact_reference_distance(2e-3, true, 2.5e-3 - 0.6e-3), 1.9e-3);
 }
 
 // Oracle table of SPEC Section 5, sigma_cs = 60 MPa
