@@ -22,13 +22,12 @@ class CellList {
   // their coordinates sorted by cell, so that a search reads each cell as one block
   void build(const double *const *x, int n, double cell)
   {
+    // the grid spans the bulk of the points: a few far from it (elements thrown off an
+    // impacted slab, metres away) are binned in its boundary cells, which a search of any
+    // point near them reads, instead of stretching the grid and its cells over the empty
+    // space between them
     double hi[3];
-    for (int d = 0; d < 3; d++) lo[d] = hi[d] = n > 0 ? x[0][d] : 0.0;
-    for (int i = 1; i < n; i++)
-      for (int d = 0; d < 3; d++) {
-        lo[d] = std::min(lo[d], x[i][d]);
-        hi[d] = std::max(hi[d], x[i][d]);
-      }
+    bounds(x, n, hi);
     // no more cells than about 8 per point: sparse sets get larger cells
     edge = cell;
     for (;;) {
@@ -62,7 +61,10 @@ class CellList {
 
   // calls f(j) for every point j != i within `reach` of point i, and perhaps for a few beyond
   // it by a round-off: the caller applies its own exact test. A reach up to the cell edge reads
-  // the 27 cells around i; a longer one the cells it spans
+  // the 27 cells around i; a longer one the cells it spans. A point outside the grid is in the
+  // boundary cell nearest it, and every point within reach of it is in the cells read: the
+  // search stays exact
+
   template <class F> void for_neighbors(int i, double reach, F f) const
   {
     const double *xi = &pos[3 * static_cast<size_t>(slot[i])];
@@ -84,6 +86,9 @@ class CellList {
       }
   }
 
+  // the edge of the cells, at least the one asked for
+  double cell_edge() const { return edge; }
+
  private:
   double lo[3] = {0.0, 0.0, 0.0};
   double edge = 1.0;
@@ -91,10 +96,30 @@ class CellList {
   std::vector<int> start, slot, order;    // slot[i]: where point i is in order and pos
   std::vector<double> pos;                // the coordinates in the sorted order
 
+  // the grid's corners lo and hi: in each direction the smallest and largest coordinate once
+  // the n / 256 points farthest on each side are set aside
+  void bounds(const double *const *x, int n, double *hi)
+  {
+    const int skip = n / 256;
+    std::vector<double> c(n);
+    for (int d = 0; d < 3; d++) {
+      lo[d] = hi[d] = 0.0;
+      if (n == 0) continue;
+      for (int i = 0; i < n; i++) c[i] = x[i][d];
+      std::nth_element(c.begin(), c.begin() + skip, c.end());
+      lo[d] = c[skip];
+      // the first skip + 1 values are now the smallest: the largest are among the others
+      std::nth_element(c.begin() + skip, c.end() - 1 - skip, c.end());
+      hi[d] = c[n - 1 - skip];
+    }
+  }
+
   int cell_of(const double *p, int d) const
   {
-    const int c = static_cast<int>((p[d] - lo[d]) / edge);
-    return std::min(std::max(c, 0), ncell[d] - 1);
+    // clamped before the conversion: a point far outside stays in range of an int
+    const double c = (p[d] - lo[d]) / edge;
+    if (!(c > 0.0)) return 0;
+    return c < ncell[d] - 1 ? static_cast<int>(c) : ncell[d] - 1;
   }
   int index(int a, int b, int c) const { return (a * ncell[1] + b) * ncell[2] + c; }
 };

@@ -1,5 +1,6 @@
 // The cell list of the occasional pair searches finds every pair a brute-force search finds,
-// within reaches shorter and longer than its cells.
+// within reaches shorter and longer than its cells, and keeps its cells when a few points lie
+// far from the others.
 
 #include "concrete_cells.h"
 
@@ -80,4 +81,43 @@ TEST(CellList, FindsTheBruteForcePairsOfDenseAndSparseSets)
     ASSERT_GT(expected_far.size(), expected.size());
     EXPECT_EQ(found_within(2.5 * cut), expected_far);
   }
+}
+
+TEST(CellList, KeepsItsCellsWhenAFewPointsAreFarAway)
+{
+  // a dense cloud, as a slab, and a few elements thrown far off it, in pairs that touch: the
+  // grid spans the cloud, the far points are in its boundary cells, and every pair is found
+  uint64_t state = 1234;
+  const int dense = 2000, far = 6;
+  const int n = dense + 2 * far;
+  std::vector<double> coords(3 * n);
+  std::vector<double *> x(n);
+  for (int i = 0; i < n; i++) x[i] = &coords[3 * i];
+  for (int i = 0; i < dense; i++)
+    for (int d = 0; d < 3; d++) coords[3 * i + d] = uniform(state);
+  // far points 1,000 to 3,000 cloud widths off, on every side, each with a partner close by
+  for (int k = 0; k < far; k++) {
+    double *p = x[dense + 2 * k], *q = x[dense + 2 * k + 1];
+    for (int d = 0; d < 3; d++) p[d] = uniform(state);
+    p[k % 3] = (k < 3 ? 1.0 : -1.0) * (1000.0 + 2000.0 * uniform(state));
+    for (int d = 0; d < 3; d++) q[d] = p[d] + 0.05 * uniform(state);
+  }
+  const double cut = 0.12;
+  const auto expected = brute_force(x, cut);
+  ASSERT_GT(expected.size(), 1000u);
+
+  CellList cells;
+  cells.build(x.data(), n, cut);
+  // the edge asked for: a grid over the far points' box would have needed cells of about
+  // 40 (8 cells per point over 4000 x 4000 x 4000)
+  EXPECT_EQ(cells.cell_edge(), cut);
+  std::set<std::pair<int, int>> found;
+  for (int i = 0; i < n; i++)
+    cells.for_neighbors(i, cut, [&](int j) {
+      double r2 = 0.0;
+      for (int d = 0; d < 3; d++) r2 += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
+      if (r2 < cut * cut) found.insert({std::min(i, j), std::max(i, j)});
+    });
+  EXPECT_EQ(found, expected);
+  for (int k = 0; k < far; k++) EXPECT_EQ(found.count({dense + 2 * k, dense + 2 * k + 1}), 1u);
 }
