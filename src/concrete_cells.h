@@ -64,7 +64,6 @@ class CellList {
   // the 27 cells around i; a longer one the cells it spans. A point outside the grid is in the
   // boundary cell nearest it, and every point within reach of it is in the cells read: the
   // search stays exact
-
   template <class F> void for_neighbors(int i, double reach, F f) const
   {
     const double *xi = &pos[3 * static_cast<size_t>(slot[i])];

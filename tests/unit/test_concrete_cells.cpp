@@ -35,6 +35,24 @@ std::set<std::pair<int, int>> brute_force(const std::vector<double *> &x, double
   return pairs;
 }
 
+// the pairs the cell list finds within a reach; it passes no pair farther than the reach by
+// more than a round-off
+std::set<std::pair<int, int>> found_within(const CellList &cells, const std::vector<double *> &x,
+                                           double reach)
+{
+  std::set<std::pair<int, int>> found;
+  const int n = x.size();
+  for (int i = 0; i < n; i++)
+    cells.for_neighbors(i, reach, [&](int j) {
+      EXPECT_NE(i, j);
+      double r2 = 0.0;
+      for (int d = 0; d < 3; d++) r2 += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
+      EXPECT_LT(r2, reach * reach * (1.0 + 1e-8));
+      if (r2 < reach * reach) found.insert({std::min(i, j), std::max(i, j)});
+    });
+  return found;
+}
+
 }    // namespace
 
 TEST(CellList, FindsTheBruteForcePairsOfDenseAndSparseSets)
@@ -57,29 +75,15 @@ TEST(CellList, FindsTheBruteForcePairsOfDenseAndSparseSets)
 
     CellList cells;
     cells.build(x.data(), n, cut);
-    // the pairs the cell list finds within a reach; it passes no pair farther than the reach
-    // by more than a round-off
-    auto found_within = [&](double reach) {
-      std::set<std::pair<int, int>> found;
-      for (int i = 0; i < n; i++)
-        cells.for_neighbors(i, reach, [&](int j) {
-          EXPECT_NE(i, j);
-          double r2 = 0.0;
-          for (int d = 0; d < 3; d++) r2 += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
-          EXPECT_LT(r2, reach * reach * (1.0 + 1e-8));
-          if (r2 < reach * reach) found.insert({std::min(i, j), std::max(i, j)});
-        });
-      return found;
-    };
-    EXPECT_EQ(found_within(cut), expected);
+    EXPECT_EQ(found_within(cells, x, cut), expected);
     // a reach shorter than the cells: the pairs within it, from the same cells
     const auto expected_half = brute_force(x, 0.5 * cut);
     ASSERT_GT(expected_half.size(), 20u);
-    EXPECT_EQ(found_within(0.5 * cut), expected_half);
+    EXPECT_EQ(found_within(cells, x, 0.5 * cut), expected_half);
     // a reach longer than the cells (2.5 edges): the cells it spans, every pair within it
     const auto expected_far = brute_force(x, 2.5 * cut);
     ASSERT_GT(expected_far.size(), expected.size());
-    EXPECT_EQ(found_within(2.5 * cut), expected_far);
+    EXPECT_EQ(found_within(cells, x, 2.5 * cut), expected_far);
   }
 }
 
@@ -111,13 +115,7 @@ TEST(CellList, KeepsItsCellsWhenAFewPointsAreFarAway)
   // the edge asked for: a grid over the far points' box would have needed cells of about
   // 40 (8 cells per point over 4000 x 4000 x 4000)
   EXPECT_EQ(cells.cell_edge(), cut);
-  std::set<std::pair<int, int>> found;
-  for (int i = 0; i < n; i++)
-    cells.for_neighbors(i, cut, [&](int j) {
-      double r2 = 0.0;
-      for (int d = 0; d < 3; d++) r2 += (x[i][d] - x[j][d]) * (x[i][d] - x[j][d]);
-      if (r2 < cut * cut) found.insert({std::min(i, j), std::max(i, j)});
-    });
+  const auto found = found_within(cells, x, cut);
   EXPECT_EQ(found, expected);
   for (int k = 0; k < far; k++) EXPECT_EQ(found.count({dense + 2 * k, dense + 2 * k + 1}), 1u);
 }
